@@ -1,0 +1,13 @@
+# Finds gkc's dependencies; shared by the build tree and the installed package config.
+if(NOT TARGET Eigen3::Eigen)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+endif()
+if(NOT TARGET nanoflann::nanoflann)
+  find_package(nanoflann QUIET)
+endif()
+find_path(GKC_LBFGSPP_INCLUDE_DIR LBFGS.h PATH_SUFFIXES include)
+if(NOT TARGET PNG::PNG)
+  find_package(PNG QUIET)
+endif()
+find_path(GKC_LZF_INCLUDE_DIR lzf.h PATH_SUFFIXES liblzf)
+find_library(GKC_LZF_LIBRARY lzf)

@@ -1,0 +1,39 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# One Catch2 main, compiled once.
+add_library(gkc_catch_main OBJECT catch_main.cpp)
+target_link_libraries(gkc_catch_main PUBLIC Catch2::Catch2)
+
+# One test executable per module folder: tests/<module>/*.cpp -> gkc_test_<module>.
+# A module's tests are found by folder, so adding a module needs no edit here.
+file(GLOB gkc_test_modules LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(module IN LISTS gkc_test_modules)
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${module} OR module STREQUAL "install_consumer")
+    continue()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  set(target gkc_test_${module})
+  add_executable(${target} ${sources} $<TARGET_OBJECTS:gkc_catch_main>)
+  target_link_libraries(${target} PRIVATE gkc::gkc gkc::io Catch2::Catch2 gkc_dev_flags)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    GKC_DEFAULT_DATA_DIR="${GKC_DEFAULT_DATA_DIR}"
+    GKC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Tests that need ../shared/data print "GKC_SKIP" and return when it is absent;
+  # CTest then reports them as skipped rather than passed.
+  catch_discover_tests(${target} TEST_PREFIX "${module}:" PROPERTIES SKIP_REGULAR_EXPRESSION "GKC_SKIP")
+endforeach()
+
+# The installed package works: install into a scratch prefix, then configure and
+# build a tiny consumer with find_package(gkc CONFIG REQUIRED).
+add_test(NAME install:consumer_builds
+  COMMAND ${CMAKE_COMMAND}
+    -DGKC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DGKC_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DGKC_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+    -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
