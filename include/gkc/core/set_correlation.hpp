@@ -1,0 +1,568 @@
+/// @file
+/// Correlation of two collections of Gaussians (eq. 5.7) and its gradient, on the SIMD fast path.
+///
+/// KC(A, B) = Σ_i Σ_j w_i v_j K(a_i, b_j), with w, v the sets' per-kernel weights (1 by default,
+/// 1/ω_l for the segment-scaled form of eq. 6.5, 0 for an invisible kernel). Gradients are with
+/// respect to the means of A (column i of J_kc_means = ∂KC/∂μ_i) and, optionally, the covariances
+/// of an anisotropic A (∂KC/∂Σ_i, the symmetric-matrix convention of correlation.hpp).
+///
+/// How it is fast: observations B are copied once per call into a padded, chunked workspace; each
+/// template kernel a_i is then streamed against the chunks with Eigen array expressions (which
+/// vectorise exp without -ffast-math). For an anisotropic a_i the pair's S = Σ_i + σ_j²I is
+/// diagonal in a_i's eigenframe U_i, so S⁻¹ and |S| cost a product, one division and one sqrt
+/// per pair instead of a 3×3 inverse; a chunk whose observations share one variance (octree
+/// leaves of one level) shares those too. No allocation happens once the workspace has grown.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "assert.hpp"
+#include "correlation.hpp"
+#include "kernel_set.hpp"
+
+namespace gkc {
+
+/// Options of the many-pairs correlation.
+template <class Scalar>
+struct CorrelationOptions {
+  /// Pairs whose exponent ½ dᵀ(Σ_a+Σ_b)⁻¹d exceeds this bound contribute nothing. Default ∞:
+  /// exact. With a finite bound c each skipped pair is smaller than coef_ij·e^{−c}, so
+  /// |KC_cut − KC| ≤ e^{−c} Σ_ij |w_i v_j| coef_ij, where coef_ij = K at zero distance
+  /// (c = 10 → ≤ 4.5e-5 of that sum; c = 20 → 2e-9). Whole chunks of observations are skipped
+  /// when their bounding box is beyond the bound, which is where the time is saved.
+  Scalar cutoff_exponent = std::numeric_limits<Scalar>::infinity();
+
+  void validate() const {
+    if (!(cutoff_exponent > Scalar(0)))
+      throw std::invalid_argument("CorrelationOptions: cutoff_exponent must be > 0 (infinity for exact)");
+  }
+};
+
+namespace internal {
+
+constexpr Eigen::Index kChunk = 64;  ///< observations per SIMD block: 4 AVX-512 float packets.
+
+template <class Scalar>
+using ChunkArray = Eigen::Array<Scalar, 1, kChunk>;
+
+/// (x)^{n/2} for a small positive integer n, without pow.
+template <class T>
+T half_power(const T& x, int n) {
+  T p = x;
+  for (int k = 2; k < n / 2 * 2; k += 2) p = p * x;  // x^{⌊n/2⌋}
+  if (n == 1) return x.sqrt();
+  return (n % 2) ? T(p * x.sqrt()) : p;
+}
+template <>
+inline float half_power(const float& x, int n) { return std::pow(x, 0.5f * float(n)); }
+template <>
+inline double half_power(const double& x, int n) { return std::pow(x, 0.5 * double(n)); }
+
+/// Observations copied into padded chunks: rows of means, variances and the per-observation
+/// factor v_j σ_j^n (so that the pair coefficient needs no per-pair work for it), plus per-chunk
+/// bounding boxes and a "one variance" flag. Padding kernels have factor 0 and contribute 0.
+template <class Scalar, int Dim>
+struct PaddedObservations {
+  Eigen::Index size = 0;
+  Eigen::Index chunks = 0;
+  Eigen::Index dim = 0;
+  Eigen::Array<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> means;  // dim × padded
+  Eigen::Array<Scalar, 1, Eigen::Dynamic> variances;
+  Eigen::Array<Scalar, 1, Eigen::Dynamic> factors;
+  Eigen::Array<Scalar, Eigen::Dynamic, Eigen::Dynamic> box_lo, box_hi;  // dim × chunks
+  Eigen::Array<Scalar, 1, Eigen::Dynamic> max_variance;
+  std::vector<char> uniform;  // chunk c has a single variance
+
+  void assign(const IsotropicSet<Scalar, Dim>& obs) {
+    size = obs.size();
+    dim = obs.dim();
+    chunks = (size + kChunk - 1) / kChunk;
+    const Eigen::Index padded = chunks * kChunk;
+    grow(means, dim, padded);
+    grow(variances, 1, padded);
+    grow(factors, 1, padded);
+    grow(box_lo, dim, chunks);
+    grow(box_hi, dim, chunks);
+    grow(max_variance, 1, chunks);
+    if (Eigen::Index(uniform.size()) < chunks) uniform.resize(std::size_t(chunks));
+    const int n = int(dim);
+    for (Eigen::Index d = 0; d < dim; ++d) {
+      means.row(d).head(size) = obs.means.row(d).array();
+      means.row(d).segment(size, padded - size).setZero();
+    }
+    variances.head(size) = obs.variances;
+    variances.segment(size, padded - size).setOnes();
+    factors.head(size) = obs.weights * half_power(Eigen::Array<Scalar, 1, Eigen::Dynamic>(obs.variances), n);
+    factors.segment(size, padded - size).setZero();
+    for (Eigen::Index c = 0; c < chunks; ++c) {
+      const Eigen::Index begin = c * kChunk, len = std::min(kChunk, size - begin);
+      for (Eigen::Index d = 0; d < dim; ++d) {
+        box_lo(d, c) = means.row(d).segment(begin, len).minCoeff();
+        box_hi(d, c) = means.row(d).segment(begin, len).maxCoeff();
+      }
+      const auto v = variances.segment(begin, len);
+      max_variance[c] = v.maxCoeff();
+      uniform[std::size_t(c)] = (len == kChunk && v.minCoeff() == max_variance[c]) ? 1 : 0;
+    }
+  }
+
+  template <class A>
+  static void grow(A& a, Eigen::Index rows, Eigen::Index cols) {
+    if (a.rows() != rows || a.cols() < cols) a.resize(rows, std::max(cols, a.cols()));
+  }
+
+  /// Lower bound of |a − b|² over the observations of chunk c.
+  template <class V>
+  Scalar box_distance_sq(Eigen::Index c, const V& a) const {
+    Scalar d2 = 0;
+    for (Eigen::Index d = 0; d < dim; ++d) {
+      const Scalar gap = std::max({box_lo(d, c) - a[d], a[d] - box_hi(d, c), Scalar(0)});
+      d2 += gap * gap;
+    }
+    return d2;
+  }
+};
+
+/// Anisotropic observations for the aniso–aniso path, 3-D: the six distinct entries of each Σ_j
+/// and the factor v_j √|Σ_j|.
+template <class Scalar>
+struct PaddedAnisotropicObservations3 {
+  Eigen::Index size = 0, chunks = 0;
+  Eigen::Array<Scalar, 3, Eigen::Dynamic, Eigen::RowMajor> means;
+  Eigen::Array<Scalar, 6, Eigen::Dynamic, Eigen::RowMajor> cov;  // xx yy zz xy xz yz
+  Eigen::Array<Scalar, 1, Eigen::Dynamic> factors;
+
+  void assign(const AnisotropicSet<Scalar, 3>& obs) {
+    size = obs.size();
+    chunks = (size + kChunk - 1) / kChunk;
+    const Eigen::Index padded = chunks * kChunk;
+    if (means.cols() < padded) {
+      means.resize(3, padded);
+      cov.resize(6, padded);
+      factors.resize(padded);
+    }
+    for (Eigen::Index j = 0; j < padded; ++j) {
+      if (j < size) {
+        const auto& S = obs.covariance(j);
+        means.col(j) = obs.means.col(j).array();
+        cov.col(j) << S(0, 0), S(1, 1), S(2, 2), S(0, 1), S(0, 2), S(1, 2);
+        factors[j] = obs.weights[j] * std::sqrt(obs.eigenvalues(j).prod());
+      } else {
+        means.col(j).setZero();
+        cov.col(j) << 1, 1, 1, 0, 0, 0;
+        factors[j] = 0;
+      }
+    }
+  }
+};
+
+}  // namespace internal
+
+/// Reusable scratch space for the many-pairs correlation: grows to the largest observation set
+/// seen and is then reused, so repeated calls (an optimiser's iterations) do not allocate.
+/// Not thread-safe: one workspace per thread.
+template <class Scalar, int Dim>
+struct CorrelationWorkspace {
+  internal::PaddedObservations<Scalar, Dim> iso;
+  internal::PaddedAnisotropicObservations3<Scalar> aniso3;
+};
+
+namespace internal {
+
+template <class Scalar, int Dim>
+CorrelationWorkspace<Scalar, Dim>& thread_workspace() {
+  thread_local CorrelationWorkspace<Scalar, Dim> ws;
+  return ws;
+}
+
+template <class A, class B>
+void check_sets(const A& a, const B& b) {
+  if (a.size() > 0 && b.size() > 0 && a.dim() != b.dim())
+    throw std::invalid_argument("correlation: collections have dimensions " + std::to_string(a.dim()) + " and " +
+                                std::to_string(b.dim()));
+  if (a.weights.size() != a.size() || b.weights.size() != b.size())
+    throw std::invalid_argument("correlation: a collection's weights do not match its size");
+}
+
+template <class Scalar, int Dim>
+void prepare_gradient(MeansMatrix<Scalar, Dim>* J, Eigen::Index dim, Eigen::Index m) {
+  if (!J) return;
+  if (J->rows() != dim || J->cols() != m) J->resize(dim, m);
+  J->setZero();
+}
+
+/// Aniso template (in eigenframes) × isotropic observations, fixed Dim. Returns Σ_ij w_i v_j K_ij
+/// and accumulates the mean gradients (and, if asked, covariance gradients) of the template.
+template <bool kCut, class Scalar, int Dim>
+Scalar aniso_iso(const AnisotropicSet<Scalar, Dim>& a, const PaddedObservations<Scalar, Dim>& obs, Scalar cutoff,
+                 MeansMatrix<Scalar, Dim>* J_means, std::vector<Eigen::Matrix<Scalar, Dim, Dim>>* J_cov) {
+  static_assert(Dim > 0, "fast path needs a compile-time dimension");
+  using Chunk = ChunkArray<Scalar>;
+  using Vector = Eigen::Matrix<Scalar, Dim, 1>;
+  using Matrix = Eigen::Matrix<Scalar, Dim, Dim>;
+  const Scalar norm = std::pow(two_pi<Scalar>(), Scalar(Dim) / Scalar(2));
+  const bool want_grad = J_means != nullptr || J_cov != nullptr;
+  Scalar total = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (a.weights[i] == Scalar(0)) continue;  // invisible: contributes nothing, gradient 0
+    const Matrix& U = a.frame(i);
+    const Vector& lam = a.eigenvalues(i);
+    const Vector mu = a.means.col(i);
+    const Vector c = U.transpose() * mu;
+    const Scalar Ci = a.weights[i] * norm * std::sqrt(lam.prod());
+    const Scalar lam_max = lam.maxCoeff();
+    Chunk acc_value = Chunk::Zero();
+    Chunk acc_g[Dim];        // Σ K inv_t_k e_k, in a_i's eigenframe
+    Chunk acc_inv_t[Dim];    // Σ K inv_t_k            (covariance gradient only)
+    Chunk acc_outer[Dim * (Dim + 1) / 2];  // Σ K v_k v_l, v = inv_t ∘ e
+    for (int k = 0; k < Dim; ++k) acc_g[k].setZero(), acc_inv_t[k].setZero();
+    for (auto& x : acc_outer) x.setZero();
+
+    for (Eigen::Index ch = 0; ch < obs.chunks; ++ch) {
+      if (kCut && Scalar(0.5) * obs.box_distance_sq(ch, mu) / (lam_max + obs.max_variance[ch]) > cutoff) continue;
+      const Eigen::Index off = ch * kChunk;
+      Chunk e[Dim], inv_t[Dim];
+      for (int k = 0; k < Dim; ++k) {
+        e[k] = Chunk::Constant(-c[k]);
+        for (int m = 0; m < Dim; ++m) e[k] += U(m, k) * obs.means.row(m).template segment<kChunk>(off);
+      }
+      Chunk q, coef;
+      const auto f = obs.factors.template segment<kChunk>(off);
+      if (obs.uniform[std::size_t(ch)]) {
+        // One variance in this chunk: S⁻¹ and |S| are per-chunk scalars.
+        const Scalar s = obs.variances[off];
+        Scalar prod = 1;
+        for (int k = 0; k < Dim; ++k) prod *= lam[k] + s;
+        for (int k = 0; k < Dim; ++k) inv_t[k] = Chunk::Constant(Scalar(1) / (lam[k] + s));
+        q = e[0].square() * inv_t[0];
+        for (int k = 1; k < Dim; ++k) q += e[k].square() * inv_t[k];
+        coef = (Ci / std::sqrt(prod)) * f;
+      } else {
+        const auto s = obs.variances.template segment<kChunk>(off);
+        // t_k = λ_k + σ²; 1/t_k = Π_{m≠k} t_m / Π t_m: one division for all k.
+        Chunk t[Dim], prefix[Dim + 1];
+        prefix[0].setOnes();
+        for (int k = 0; k < Dim; ++k) t[k] = s + lam[k], prefix[k + 1] = prefix[k] * t[k];
+        const Chunk rs = prefix[Dim].sqrt().inverse();  // |S|^{-1/2}
+        const Chunk r = rs.square();
+        Chunk suffix = r;
+        for (int k = Dim - 1; k >= 0; --k) {
+          inv_t[k] = prefix[k] * suffix;
+          suffix *= t[k];
+        }
+        q = e[0].square() * inv_t[0];
+        for (int k = 1; k < Dim; ++k) q += e[k].square() * inv_t[k];
+        coef = Ci * f * rs;
+      }
+      Chunk K = coef * (Scalar(-0.5) * q).exp();
+      if (kCut) K = (Scalar(0.5) * q > cutoff).select(Chunk::Zero(), K);
+      acc_value += K;
+      if (!want_grad) continue;
+      Chunk v[Dim];
+      for (int k = 0; k < Dim; ++k) {
+        v[k] = inv_t[k] * e[k];
+        acc_g[k] += K * v[k];
+      }
+      if (J_cov) {
+        int p = 0;
+        for (int k = 0; k < Dim; ++k) {
+          acc_inv_t[k] += K * inv_t[k];
+          for (int l = k; l < Dim; ++l) acc_outer[p++] += K * v[k] * v[l];
+        }
+      }
+    }
+    const Scalar value_i = acc_value.sum();
+    total += value_i;
+    if (J_means) {
+      // ∂K/∂μ_a = K S⁻¹(μ_b − μ_a) = K U diag(1/t) e.
+      Vector g;
+      for (int k = 0; k < Dim; ++k) g[k] = acc_g[k].sum();
+      J_means->col(i) = U * g;
+    }
+    if (J_cov) {
+      // ∂K/∂Σ_a = ½K(Σ_a⁻¹ − S⁻¹ + u uᵀ), in the eigenframe diag(1/λ − 1/t) + v vᵀ.
+      Matrix G;
+      int p = 0;
+      for (int k = 0; k < Dim; ++k)
+        for (int l = k; l < Dim; ++l) G(k, l) = G(l, k) = acc_outer[p++].sum();
+      for (int k = 0; k < Dim; ++k) G(k, k) += value_i / lam[k] - acc_inv_t[k].sum();
+      (*J_cov)[std::size_t(i)] = Scalar(0.5) * U * G * U.transpose();
+    }
+  }
+  return total;
+}
+
+/// Isotropic template × isotropic observations (eq. 5.3 per pair), fixed Dim.
+template <bool kCut, class Scalar, int Dim>
+Scalar iso_iso(const IsotropicSet<Scalar, Dim>& a, const PaddedObservations<Scalar, Dim>& obs, Scalar cutoff,
+               MeansMatrix<Scalar, Dim>* J_means, Eigen::Array<Scalar, 1, Eigen::Dynamic>* J_var) {
+  static_assert(Dim > 0, "fast path needs a compile-time dimension");
+  using Chunk = ChunkArray<Scalar>;
+  const Scalar norm = std::pow(two_pi<Scalar>(), Scalar(Dim) / Scalar(2));
+  const bool want_grad = J_means != nullptr || J_var != nullptr;
+  Scalar total = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (a.weights[i] == Scalar(0)) continue;
+    const Scalar sa = a.variances[i];
+    const Eigen::Matrix<Scalar, Dim, 1> mu = a.means.col(i);
+    const Scalar Ci = a.weights[i] * norm * half_power(sa, Dim);
+    Chunk acc_value = Chunk::Zero(), acc_var = Chunk::Zero();
+    Chunk acc_g[Dim];
+    for (auto& x : acc_g) x.setZero();
+    for (Eigen::Index ch = 0; ch < obs.chunks; ++ch) {
+      if (kCut && Scalar(0.5) * obs.box_distance_sq(ch, mu) / (sa + obs.max_variance[ch]) > cutoff) continue;
+      const Eigen::Index off = ch * kChunk;
+      Chunk d[Dim];
+      d[0] = obs.means.row(0).template segment<kChunk>(off) - mu[0];
+      Chunk d2 = d[0].square();
+      for (int k = 1; k < Dim; ++k) {
+        d[k] = obs.means.row(k).template segment<kChunk>(off) - mu[k];
+        d2 += d[k].square();
+      }
+      Chunk r, coef;
+      const auto f = obs.factors.template segment<kChunk>(off);
+      if (obs.uniform[std::size_t(ch)]) {
+        const Scalar rs = Scalar(1) / (sa + obs.variances[off]);
+        r = Chunk::Constant(rs);
+        coef = (Ci * half_power(rs, Dim)) * f;
+      } else {
+        r = (obs.variances.template segment<kChunk>(off) + sa).inverse();
+        coef = Ci * f * half_power(r, Dim);
+      }
+      const Chunk q = d2 * r;
+      Chunk K = coef * (Scalar(-0.5) * q).exp();
+      if (kCut) K = (Scalar(0.5) * q > cutoff).select(Chunk::Zero(), K);
+      acc_value += K;
+      if (!want_grad) continue;
+      const Chunk Kr = K * r;
+      for (int k = 0; k < Dim; ++k) acc_g[k] += Kr * d[k];
+      // ∂K/∂σ_a² = ½K(n/σ_a² − n/s + |d|²/s²), s = σ_a² + σ_b².
+      if (J_var) acc_var += Kr * (d2 * r - Scalar(Dim));
+    }
+    const Scalar value_i = acc_value.sum();
+    total += value_i;
+    if (J_means)
+      for (int k = 0; k < Dim; ++k) (*J_means)(k, i) = acc_g[k].sum();
+    if (J_var) (*J_var)[i] = Scalar(0.5) * (Scalar(Dim) * value_i / sa + acc_var.sum());
+  }
+  return total;
+}
+
+/// Anisotropic × anisotropic in 3-D: S = Σ_a + Σ_b per pair through its cofactor matrix.
+template <bool kCut, class Scalar>
+Scalar aniso_aniso3(const AnisotropicSet<Scalar, 3>& a, const PaddedAnisotropicObservations3<Scalar>& obs,
+                    Scalar cutoff, MeansMatrix<Scalar, 3>* J_means) {
+  using Chunk = ChunkArray<Scalar>;
+  const Scalar norm = std::pow(two_pi<Scalar>(), Scalar(1.5));
+  Scalar total = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (a.weights[i] == Scalar(0)) continue;
+    const auto& Sa = a.covariance(i);
+    const Eigen::Matrix<Scalar, 3, 1> mu = a.means.col(i);
+    const Scalar Ci = a.weights[i] * norm * std::sqrt(a.eigenvalues(i).prod());
+    Chunk acc_value = Chunk::Zero(), acc_g[3] = {Chunk::Zero(), Chunk::Zero(), Chunk::Zero()};
+    for (Eigen::Index ch = 0; ch < obs.chunks; ++ch) {
+      const Eigen::Index off = ch * kChunk;
+      const Chunk xx = obs.cov.row(0).template segment<kChunk>(off) + Sa(0, 0);
+      const Chunk yy = obs.cov.row(1).template segment<kChunk>(off) + Sa(1, 1);
+      const Chunk zz = obs.cov.row(2).template segment<kChunk>(off) + Sa(2, 2);
+      const Chunk xy = obs.cov.row(3).template segment<kChunk>(off) + Sa(0, 1);
+      const Chunk xz = obs.cov.row(4).template segment<kChunk>(off) + Sa(0, 2);
+      const Chunk yz = obs.cov.row(5).template segment<kChunk>(off) + Sa(1, 2);
+      const Chunk c00 = yy * zz - yz * yz, c01 = xz * yz - xy * zz, c02 = xy * yz - xz * yy;
+      const Chunk c11 = xx * zz - xz * xz, c12 = xy * xz - xx * yz, c22 = xx * yy - xy * xy;
+      const Chunk det = xx * c00 + xy * c01 + xz * c02;
+      const Chunk rs = det.sqrt().inverse();
+      const Chunk r = rs.square();
+      // d = μ_b − μ_a; u = S⁻¹ d = adj(S) d / |S|.
+      const Chunk d0 = obs.means.row(0).template segment<kChunk>(off) - mu[0];
+      const Chunk d1 = obs.means.row(1).template segment<kChunk>(off) - mu[1];
+      const Chunk d2 = obs.means.row(2).template segment<kChunk>(off) - mu[2];
+      const Chunk u0 = r * (c00 * d0 + c01 * d1 + c02 * d2);
+      const Chunk u1 = r * (c01 * d0 + c11 * d1 + c12 * d2);
+      const Chunk u2 = r * (c02 * d0 + c12 * d1 + c22 * d2);
+      const Chunk q = d0 * u0 + d1 * u1 + d2 * u2;
+      Chunk K = Ci * obs.factors.template segment<kChunk>(off) * rs * (Scalar(-0.5) * q).exp();
+      if (kCut) K = (Scalar(0.5) * q > cutoff).select(Chunk::Zero(), K);
+      acc_value += K;
+      if (J_means) acc_g[0] += K * u0, acc_g[1] += K * u1, acc_g[2] += K * u2;
+    }
+    total += acc_value.sum();
+    if (J_means)
+      for (int k = 0; k < 3; ++k) (*J_means)(k, i) = acc_g[k].sum();
+  }
+  return total;
+}
+
+/// Any pair of sets through the pairwise closed form: the path for Eigen::Dynamic dimensions and
+/// for aniso–aniso outside 3-D. Correct, not fast.
+template <class A, class B>
+typename A::Scalar generic_sets(const A& a, const B& b, typename A::Scalar cutoff,
+                                MeansMatrix<typename A::Scalar, A::Dim>* J_means) {
+  using Scalar = typename A::Scalar;
+  Scalar total = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (a.weights[i] == Scalar(0)) continue;
+    const auto ka = a.kernel(i);
+    for (Eigen::Index j = 0; j < b.size(); ++j) {
+      const auto kb = b.kernel(j);
+      const auto g = correlation_and_gradient(ka, kb);
+      const Scalar k0 = g.value;
+      if (std::isfinite(double(cutoff))) {
+        // The pair's exponent ½dᵀS⁻¹d, recovered from d_mean_a = −K S⁻¹d.
+        if (k0 == Scalar(0)) continue;
+        if (Scalar(-0.5) * (ka.mean() - kb.mean()).dot(g.d_mean_a) / k0 > cutoff) continue;
+      }
+      const Scalar w = a.weights[i] * b.weights[j];
+      total += w * k0;
+      if (J_means) J_means->col(i) += w * g.d_mean_a;
+    }
+  }
+  return total;
+}
+
+}  // namespace internal
+
+// ---------------------------------------------------------------------------------------------
+// Public entry points. Each validates sizes and dimensions (O(1)) and runs the fast path; the
+// kernels' own values were validated when the sets were built.
+
+/// Eq. 5.7 for a GSoG template A against a SoG observation B, with optional gradients:
+/// J_kc_means (Dim × |A|) = ∂KC/∂μ_i, J_kc_covariances (|A| matrices) = ∂KC/∂Σ_i.
+template <class Scalar, int Dim>
+Scalar correlation(const AnisotropicSet<Scalar, Dim>& a, const IsotropicSet<Scalar, Dim>& b,
+                   CorrelationWorkspace<Scalar, Dim>& ws, const CorrelationOptions<Scalar>& options = {},
+                   MeansMatrix<Scalar, Dim>* J_kc_means = nullptr,
+                   std::vector<Eigen::Matrix<Scalar, Dim, Dim>>* J_kc_covariances = nullptr) {
+  internal::check_sets(a, b);
+  options.validate();
+  internal::prepare_gradient(J_kc_means, a.dim(), a.size());
+  if (J_kc_covariances) J_kc_covariances->resize(std::size_t(a.size()));
+  if (a.empty() || b.empty()) {
+    if (J_kc_covariances)
+      for (auto& m : *J_kc_covariances) m.setZero(a.dim(), a.dim());
+    return Scalar(0);
+  }
+  if constexpr (Dim == Eigen::Dynamic) {
+    if (J_kc_covariances) throw std::invalid_argument("correlation: covariance gradient needs a fixed Dim");
+    return internal::generic_sets(a, b, options.cutoff_exponent, J_kc_means);
+  } else {
+    ws.iso.assign(b);
+    return std::isinf(options.cutoff_exponent)
+               ? internal::aniso_iso<false>(a, ws.iso, options.cutoff_exponent, J_kc_means, J_kc_covariances)
+               : internal::aniso_iso<true>(a, ws.iso, options.cutoff_exponent, J_kc_means, J_kc_covariances);
+  }
+}
+
+/// Eq. 5.7 for two SoGs (eq. 5.3 per pair), with optional J_kc_means and J_kc_variances
+/// (∂KC/∂σ_i² for each kernel of A).
+template <class Scalar, int Dim>
+Scalar correlation(const IsotropicSet<Scalar, Dim>& a, const IsotropicSet<Scalar, Dim>& b,
+                   CorrelationWorkspace<Scalar, Dim>& ws, const CorrelationOptions<Scalar>& options = {},
+                   MeansMatrix<Scalar, Dim>* J_kc_means = nullptr,
+                   Eigen::Array<Scalar, 1, Eigen::Dynamic>* J_kc_variances = nullptr) {
+  internal::check_sets(a, b);
+  options.validate();
+  internal::prepare_gradient(J_kc_means, a.dim(), a.size());
+  if (J_kc_variances) J_kc_variances->setZero(a.size());
+  if (a.empty() || b.empty()) return Scalar(0);
+  if constexpr (Dim == Eigen::Dynamic) {
+    if (J_kc_variances) throw std::invalid_argument("correlation: variance gradient needs a fixed Dim");
+    return internal::generic_sets(a, b, options.cutoff_exponent, J_kc_means);
+  } else {
+    ws.iso.assign(b);
+    return std::isinf(options.cutoff_exponent)
+               ? internal::iso_iso<false>(a, ws.iso, options.cutoff_exponent, J_kc_means, J_kc_variances)
+               : internal::iso_iso<true>(a, ws.iso, options.cutoff_exponent, J_kc_means, J_kc_variances);
+  }
+}
+
+/// Eq. 5.7 for two GSoGs, with optional J_kc_means.
+template <class Scalar, int Dim>
+Scalar correlation(const AnisotropicSet<Scalar, Dim>& a, const AnisotropicSet<Scalar, Dim>& b,
+                   CorrelationWorkspace<Scalar, Dim>& ws, const CorrelationOptions<Scalar>& options = {},
+                   MeansMatrix<Scalar, Dim>* J_kc_means = nullptr) {
+  internal::check_sets(a, b);
+  options.validate();
+  internal::prepare_gradient(J_kc_means, a.dim(), a.size());
+  if (a.empty() || b.empty()) return Scalar(0);
+  if constexpr (Dim == 3) {
+    ws.aniso3.assign(b);
+    return std::isinf(options.cutoff_exponent)
+               ? internal::aniso_aniso3<false>(a, ws.aniso3, options.cutoff_exponent, J_kc_means)
+               : internal::aniso_aniso3<true>(a, ws.aniso3, options.cutoff_exponent, J_kc_means);
+  } else {
+    (void)ws;
+    return internal::generic_sets(a, b, options.cutoff_exponent, J_kc_means);
+  }
+}
+
+/// A SoG template against a GSoG observation: each isotropic template kernel is treated as
+/// Σ = σ²I on the aniso–aniso path (exact, eq. 5.4 degenerates to 5.2).
+template <class Scalar, int Dim>
+Scalar correlation(const IsotropicSet<Scalar, Dim>& a, const AnisotropicSet<Scalar, Dim>& b,
+                   CorrelationWorkspace<Scalar, Dim>& ws, const CorrelationOptions<Scalar>& options = {},
+                   MeansMatrix<Scalar, Dim>* J_kc_means = nullptr) {
+  internal::check_sets(a, b);
+  AnisotropicSet<Scalar, Dim> as(a.dim());
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    as.push_back(Anisotropic<Scalar, Dim>(a.kernel(i)), a.weights[i]);
+  return correlation(as, b, ws, options, J_kc_means);
+}
+
+/// Gradient of a mixed template's correlation: one block per kind of kernel.
+template <class Scalar, int Dim>
+struct MixedMeansGradient {
+  MeansMatrix<Scalar, Dim> isotropic;    ///< ∂KC/∂μ of A.isotropic, Dim × |A.isotropic|
+  MeansMatrix<Scalar, Dim> anisotropic;  ///< ∂KC/∂μ of A.anisotropic
+};
+
+/// Eq. 5.7 for mixed collections (Fig. 5.3 d): the sum over the four kinds of pair.
+template <class Scalar, int Dim, class B>
+Scalar correlation(const MixedSet<Scalar, Dim>& a, const B& b, CorrelationWorkspace<Scalar, Dim>& ws,
+                   const CorrelationOptions<Scalar>& options = {},
+                   MixedMeansGradient<Scalar, Dim>* J_kc_means = nullptr) {
+  MeansMatrix<Scalar, Dim> J_iso, J_aniso;
+  Scalar total = correlation(a.isotropic, b, ws, options, J_kc_means ? &J_iso : nullptr) +
+                 correlation(a.anisotropic, b, ws, options, J_kc_means ? &J_aniso : nullptr);
+  if (J_kc_means) {
+    J_kc_means->isotropic = J_iso;
+    J_kc_means->anisotropic = J_aniso;
+  }
+  return total;
+}
+template <class Scalar, int Dim, class A,
+          std::enable_if_t<!std::is_same<A, MixedSet<Scalar, Dim>>::value, int> = 0>
+Scalar correlation(const A& a, const MixedSet<Scalar, Dim>& b, CorrelationWorkspace<Scalar, Dim>& ws,
+                   const CorrelationOptions<Scalar>& options = {}, MeansMatrix<Scalar, Dim>* J_kc_means = nullptr) {
+  MeansMatrix<Scalar, Dim> J2;
+  const Scalar total = correlation(a, b.isotropic, ws, options, J_kc_means) +
+                       correlation(a, b.anisotropic, ws, options, J_kc_means ? &J2 : nullptr);
+  if (J_kc_means) *J_kc_means += J2;
+  return total;
+}
+template <class Scalar, int Dim>
+Scalar correlation(const MixedSet<Scalar, Dim>& a, const MixedSet<Scalar, Dim>& b,
+                   CorrelationWorkspace<Scalar, Dim>& ws, const CorrelationOptions<Scalar>& options = {},
+                   MixedMeansGradient<Scalar, Dim>* J_kc_means = nullptr) {
+  MixedMeansGradient<Scalar, Dim> J2;
+  const Scalar total = correlation(a, b.isotropic, ws, options, J_kc_means) +
+                       correlation(a, b.anisotropic, ws, options, J_kc_means ? &J2 : nullptr);
+  if (J_kc_means) {
+    J_kc_means->isotropic += J2.isotropic;
+    J_kc_means->anisotropic += J2.anisotropic;
+  }
+  return total;
+}
+
+/// Convenience overload with a per-thread workspace (allocates only when it grows).
+template <class A, class B, std::enable_if_t<internal::is_kernel_set<A>::value, int> = 0>
+typename A::Scalar correlation(const A& a, const B& b) {
+  return correlation(a, b, internal::thread_workspace<typename A::Scalar, A::Dim>());
+}
+
+}  // namespace gkc
