@@ -1,0 +1,7 @@
+/// @file
+/// Umbrella header of gkc/optim: problem form, L-BFGS adapter, gradient checking.
+#pragma once
+
+#include "optim/gradient_check.hpp"
+#include "optim/lbfgs.hpp"
+#include "optim/problem.hpp"
