@@ -1,0 +1,376 @@
+/// @file
+/// Octree partition of a point cloud into a sum of isotropic Gaussians (§7.2, Figs. 7.1–7.2).
+///
+/// §7.2: "if points in an Octree node have a large standard deviation along the depth direction
+/// (greater than a threshold η_depth), we divide the node into eight sub-nodes, up to a maximum
+/// Octree level n_level. Then, points in each leaf node cube are represented by an isotropic
+/// Gaussian G_j centred at the mean of the points with the variance σ_j² that is set to be the
+/// square of half-length of a side of the cube." Table 7.1: η_depth = 20 mm, n_level = 6.
+///
+/// Conventions fixed here (the thesis leaves them open):
+/// - The root cube (level 0) is the axis-aligned bounding cube of the finite points: centred on
+///   their bounding box, side = the box's largest extent (at least OctreeOptions::min_root_side),
+///   unless OctreeOptions::root gives a fixed cube. A level-l cube has side s_l = s_0 / 2^l and the
+///   leaf Gaussian has σ² = (s_l / 2)².
+/// - "Standard deviation along the depth direction" is the population standard deviation of
+///   d_i = uᵀp_i over the node's points, u = OctreeOptions::depth_direction (camera z by default).
+///   A node is split iff its level < max_level and std > eta_depth; empty children are not created.
+/// - A point on a cube face belongs to the upper child (cell index ⌊(p − origin)/s_l⌋), points on
+///   the root's upper faces to the last cell.
+/// - Leaves with fewer than min_points points are dropped and counted (isolated outliers and
+///   flying pixels at silhouette edges produce such leaves).
+///
+/// Implementation: each point gets the Morton code of its cell at level max_level; the keys are
+/// radix sorted; cell statistics (count, Σp, Σd, Σd², in double) are accumulated in one pass over
+/// the sorted points and merged bottom-up; the split rule is then applied top-down on the cells.
+/// Cost O(N) plus O(cells); all buffers live in an OctreeWorkspace that can be reused.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../core/assert.hpp"
+#include "../core/kernel_set.hpp"
+#include "point_cloud.hpp"
+
+namespace gkc {
+
+/// An axis-aligned cube: [origin, origin + side]³ (metres).
+template <class Scalar>
+struct OctreeCube {
+  Eigen::Matrix<Scalar, 3, 1> origin = Eigen::Matrix<Scalar, 3, 1>::Zero();  ///< Minimum corner.
+  Scalar side = 0;                                                         ///< Side length, > 0.
+};
+
+/// Parameters of the §7.2 octree partition (defaults from Table 7.1 where the thesis gives them).
+template <class Scalar>
+struct OctreeOptions {
+  Scalar eta_depth = Scalar(0.02);  ///< η_depth in metres (default 20 mm, Table 7.1): split while std > η_depth.
+  int max_level = 6;                ///< n_level (default 6, Table 7.1); root is level 0; at most 10.
+  int min_points = 5;  ///< Leaves with fewer points are dropped (default 5: a leaf must hold more than a few
+                       ///< stray pixels; at 3 m a Kinect v2 pixel is ~8 mm, a level-6 leaf of a 2 m
+                       ///< person cloud is ~3 cm ≈ 4 × 4 pixels).
+  Eigen::Matrix<Scalar, 3, 1> depth_direction = Eigen::Matrix<Scalar, 3, 1>::UnitZ();  ///< Unit depth axis u (default camera z).
+  Scalar min_root_side = Scalar(1e-3);  ///< Metres (default 1 mm): lower bound of the automatic root side.
+  std::optional<OctreeCube<Scalar>> root;  ///< Fixed root cube (default: bounding cube of the points).
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const {
+    if (!(eta_depth >= 0) || !std::isfinite(double(eta_depth)))
+      throw std::invalid_argument("OctreeOptions: eta_depth must be finite and >= 0");
+    if (max_level < 0 || max_level > 10) throw std::invalid_argument("OctreeOptions: max_level must be in [0, 10]");
+    if (min_points < 1) throw std::invalid_argument("OctreeOptions: min_points must be >= 1");
+    if (!depth_direction.allFinite() || std::abs(double(depth_direction.norm()) - 1.0) > 1e-4)
+      throw std::invalid_argument("OctreeOptions: depth_direction must be a unit vector");
+    if (!(min_root_side > 0) || !std::isfinite(double(min_root_side)))
+      throw std::invalid_argument("OctreeOptions: min_root_side must be finite and > 0");
+    if (root && (!root->origin.allFinite() || !(root->side > 0) || !std::isfinite(double(root->side))))
+      throw std::invalid_argument("OctreeOptions: root cube must have a finite origin and a finite side > 0");
+  }
+};
+
+/// The partition: one isotropic Gaussian per kept leaf, in Morton order, with its provenance.
+template <class Scalar>
+struct OctreeResult {
+  IsotropicSet<Scalar, 3> gaussians;  ///< Leaf j: mean of its points, σ² = (side_j / 2)², weight 1.
+  Eigen::Array<int, 1, Eigen::Dynamic> point_counts;  ///< Points in leaf j (≥ min_points).
+  Eigen::Array<int, 1, Eigen::Dynamic> levels;        ///< Octree level of leaf j (root = 0).
+  OctreeCube<Scalar> root;                            ///< The level-0 cube used.
+  Eigen::Index input_points = 0;     ///< Columns given.
+  Eigen::Index skipped_invalid = 0;  ///< Points with a non-finite coordinate (ignored).
+  Eigen::Index outside_root = 0;     ///< Finite points outside a fixed OctreeOptions::root (ignored).
+  Eigen::Index dropped_leaves = 0;   ///< Leaves with < min_points points.
+  Eigen::Index dropped_points = 0;   ///< Points in those leaves.
+  /// Only with octree_partition(..., assign_points = true): leaf index of input point i, or −1
+  /// (invalid, outside the root, or in a dropped leaf).
+  Eigen::Array<int, 1, Eigen::Dynamic> point_leaf;
+
+  Eigen::Index size() const { return gaussians.size(); }
+  /// Points represented by the Gaussians (Σ point_counts).
+  Eigen::Index used_points() const { return point_counts.size() ? Eigen::Index(point_counts.sum()) : 0; }
+};
+
+/// Reusable buffers of octree_partition (no allocation once warmed up to the largest cloud).
+template <class Scalar>
+struct OctreeWorkspace {
+  struct Cell {
+    std::uint32_t code;         ///< Morton code at this cell's level.
+    std::uint32_t count;        ///< Points.
+    std::uint32_t first_child;  ///< Index of the first child in the next finer level.
+    std::uint32_t first_fine;   ///< Index of the first finest-level descendant.
+    double sd, sdd, sx, sy, sz;  ///< Σ(d − d_ref), Σ(d − d_ref)², Σx, Σy, Σz.
+  };
+  std::vector<std::uint64_t> keys, keys_tmp;  ///< (code << 32) | point index.
+  std::vector<std::vector<Cell>> levels;      ///< Cells of each level, Morton order (+ sentinel).
+  std::vector<std::uint32_t> fine_begin;      ///< Sorted-key offset of each finest cell (+ end).
+  std::vector<std::pair<int, std::uint32_t>> stack;
+  std::vector<std::uint32_t> hist;
+  struct Leaf {
+    double mx, my, mz;
+    int count, level;
+    std::uint32_t fine_a, fine_b;
+  };
+  std::vector<Leaf> leaves;
+};
+
+namespace internal {
+
+inline std::uint32_t morton_spread3(std::uint32_t x) {
+  x &= 0x3ffu;
+  x = (x | (x << 16)) & 0x030000FFu;
+  x = (x | (x << 8)) & 0x0300F00Fu;
+  x = (x | (x << 4)) & 0x030C30C3u;
+  x = (x | (x << 2)) & 0x09249249u;
+  return x;
+}
+
+/// LSD radix sort of keys[0, m) by bits [32, 32 + bits) (the Morton code); stable.
+inline void radix_sort_codes(std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& tmp,
+                             std::vector<std::uint32_t>& hist, std::size_t m, int bits) {
+  if (bits == 0 || m < 2) return;
+  const int passes = (bits + 10) / 11;
+  const int digit = (bits + passes - 1) / passes;
+  const std::uint32_t buckets = 1u << digit, mask = buckets - 1;
+  hist.assign(std::size_t(passes) * buckets, 0u);
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::uint32_t c = std::uint32_t(keys[i] >> 32);
+    for (int p = 0; p < passes; ++p) ++hist[std::size_t(p) * buckets + ((c >> (p * digit)) & mask)];
+  }
+  for (int p = 0; p < passes; ++p) {
+    std::uint32_t* h = hist.data() + std::size_t(p) * buckets;
+    std::uint32_t sum = 0;
+    for (std::uint32_t b = 0; b < buckets; ++b) {
+      const std::uint32_t c = h[b];
+      h[b] = sum;
+      sum += c;
+    }
+    const int shift = 32 + p * digit;
+    const std::uint64_t* src = keys.data();
+    std::uint64_t* dst = tmp.data();
+    for (std::size_t i = 0; i < m; ++i) {
+      const std::uint64_t k = src[i];
+      dst[h[(k >> shift) & mask]++] = k;
+    }
+    keys.swap(tmp);
+  }
+}
+
+/// The §7.2 partition of the n points (x[i], y[i], z[i]) (contiguous arrays). Allocation only in
+/// ws (amortised) and in `out`.
+template <class Scalar>
+void octree_partition_into(const Scalar* x, const Scalar* y, const Scalar* z, Eigen::Index n,
+                           const OctreeOptions<Scalar>& opt, OctreeWorkspace<Scalar>& ws, OctreeResult<Scalar>& out,
+                           bool assign_points) {
+  using Cell = typename OctreeWorkspace<Scalar>::Cell;
+  using Leaf = typename OctreeWorkspace<Scalar>::Leaf;
+  if (n > Eigen::Index(std::numeric_limits<std::int32_t>::max()))
+    throw std::invalid_argument("octree_partition: more than 2^31 points");
+  const int L = opt.max_level;
+  const std::uint32_t cells = 1u << L;
+  out.input_points = n;
+  out.skipped_invalid = out.outside_root = out.dropped_leaves = out.dropped_points = 0;
+
+  // Root cube.
+  double o[3], side;
+  if (opt.root) {
+    for (int a = 0; a < 3; ++a) o[a] = double(opt.root->origin[a]);
+    side = double(opt.root->side);
+  } else {
+    double lo[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                    std::numeric_limits<double>::infinity()};
+    double hi[3] = {-lo[0], -lo[1], -lo[2]};
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double p[3] = {double(x[i]), double(y[i]), double(z[i])};
+      if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) continue;
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], p[a]);
+        hi[a] = std::max(hi[a], p[a]);
+      }
+    }
+    side = double(opt.min_root_side);
+    if (lo[0] <= hi[0]) {
+      side = std::max({side, hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+      for (int a = 0; a < 3; ++a) o[a] = 0.5 * (lo[a] + hi[a]) - 0.5 * side;
+    } else {
+      o[0] = o[1] = o[2] = 0;
+    }
+  }
+  out.root.origin = Eigen::Matrix<Scalar, 3, 1>(Scalar(o[0]), Scalar(o[1]), Scalar(o[2]));
+  out.root.side = Scalar(side);
+  const double u[3] = {double(opt.depth_direction[0]), double(opt.depth_direction[1]), double(opt.depth_direction[2])};
+  const double d_ref = u[0] * (o[0] + 0.5 * side) + u[1] * (o[1] + 0.5 * side) + u[2] * (o[2] + 0.5 * side);
+
+  // Morton keys of the finest cells.
+  if (ws.keys.size() < std::size_t(n)) {
+    ws.keys.resize(std::size_t(n));
+    ws.keys_tmp.resize(std::size_t(n));
+  }
+  const double scale = double(cells) / side;
+  const bool fixed_root = opt.root.has_value();
+  std::size_t m = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double t[3] = {(double(x[i]) - o[0]) * scale, (double(y[i]) - o[1]) * scale, (double(z[i]) - o[2]) * scale};
+    if (!(std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]))) {
+      ++out.skipped_invalid;
+      continue;
+    }
+    // A fixed root rejects points outside it; the automatic root contains every point up to
+    // rounding, so its faces are clamped.
+    if (fixed_root && !(t[0] >= 0 && t[1] >= 0 && t[2] >= 0 && t[0] <= cells && t[1] <= cells && t[2] <= cells)) {
+      ++out.outside_root;
+      continue;
+    }
+    std::uint32_t c[3];
+    for (int a = 0; a < 3; ++a) c[a] = std::uint32_t(std::clamp(t[a], 0.0, double(cells - 1)));
+    const std::uint32_t code = morton_spread3(c[0]) | (morton_spread3(c[1]) << 1) | (morton_spread3(c[2]) << 2);
+    ws.keys[m++] = (std::uint64_t(code) << 32) | std::uint64_t(i);
+  }
+  radix_sort_codes(ws.keys, ws.keys_tmp, ws.hist, m, 3 * L);
+
+  // Finest cells: one pass over the sorted points.
+  if (ws.levels.size() < std::size_t(L + 1)) ws.levels.resize(std::size_t(L + 1));
+  for (auto& lv : ws.levels) lv.clear();
+  ws.fine_begin.clear();
+  std::vector<Cell>& fine = ws.levels[std::size_t(L)];
+  for (std::size_t j = 0; j < m;) {
+    const std::uint32_t code = std::uint32_t(ws.keys[j] >> 32);
+    Cell cell{code, 0, 0, std::uint32_t(fine.size()), 0, 0, 0, 0, 0};
+    ws.fine_begin.push_back(std::uint32_t(j));
+    double sd = 0, sdd = 0, sx = 0, sy = 0, sz = 0;
+    std::size_t k = j;
+    for (; k < m && std::uint32_t(ws.keys[k] >> 32) == code; ++k) {
+      const std::size_t i = std::size_t(ws.keys[k] & 0xffffffffu);
+      const double px = double(x[i]), py = double(y[i]), pz = double(z[i]);
+      const double d = u[0] * px + u[1] * py + u[2] * pz - d_ref;
+      sd += d;
+      sdd += d * d;
+      sx += px;
+      sy += py;
+      sz += pz;
+    }
+    cell.count = std::uint32_t(k - j);
+    cell.sd = sd;
+    cell.sdd = sdd;
+    cell.sx = sx;
+    cell.sy = sy;
+    cell.sz = sz;
+    fine.push_back(cell);
+    j = k;
+  }
+  ws.fine_begin.push_back(std::uint32_t(m));
+
+  // Merge bottom-up: parents of level l + 1 runs with equal code >> 3.
+  for (int l = L - 1; l >= 0; --l) {
+    const std::vector<Cell>& child = ws.levels[std::size_t(l + 1)];
+    std::vector<Cell>& par = ws.levels[std::size_t(l)];
+    for (std::size_t j = 0; j < child.size();) {
+      const std::uint32_t pc = child[j].code >> 3;
+      Cell cell{pc, 0, std::uint32_t(j), child[j].first_fine, 0, 0, 0, 0, 0};
+      std::size_t k = j;
+      for (; k < child.size() && (child[k].code >> 3) == pc; ++k) {
+        cell.count += child[k].count;
+        cell.sd += child[k].sd;
+        cell.sdd += child[k].sdd;
+        cell.sx += child[k].sx;
+        cell.sy += child[k].sy;
+        cell.sz += child[k].sz;
+      }
+      par.push_back(cell);
+      j = k;
+    }
+  }
+  // Sentinels so that children / finest descendants of cell c are [first_*(c), first_*(c + 1)).
+  for (int l = 0; l <= L; ++l) {
+    const std::uint32_t fc = l < L ? std::uint32_t(ws.levels[std::size_t(l + 1)].size()) : 0u;
+    ws.levels[std::size_t(l)].push_back(Cell{0, 0, fc, std::uint32_t(fine.size()), 0, 0, 0, 0, 0});
+  }
+
+  // Top-down split rule.
+  ws.leaves.clear();
+  ws.stack.clear();
+  const double eta_sq = double(opt.eta_depth) * double(opt.eta_depth);
+  if (ws.levels[0].size() > 1) ws.stack.emplace_back(0, 0u);
+  while (!ws.stack.empty()) {
+    const auto [l, c] = ws.stack.back();
+    ws.stack.pop_back();
+    const std::vector<Cell>& lv = ws.levels[std::size_t(l)];
+    const Cell& cell = lv[c];
+    const double cnt = double(cell.count);
+    const double mean_d = cell.sd / cnt;
+    const double var = cell.sdd / cnt - mean_d * mean_d;
+    if (l < L && var > eta_sq) {
+      const std::uint32_t a = cell.first_child, b = lv[c + 1].first_child;
+      for (std::uint32_t k = b; k > a; --k) ws.stack.emplace_back(l + 1, k - 1);  // Morton order out
+      continue;
+    }
+    if (cell.count < std::uint32_t(opt.min_points)) {
+      ++out.dropped_leaves;
+      out.dropped_points += cell.count;
+      continue;
+    }
+    ws.leaves.push_back(Leaf{cell.sx / cnt, cell.sy / cnt, cell.sz / cnt, int(cell.count), l, cell.first_fine,
+                             lv[c + 1].first_fine});
+  }
+
+  // Output.
+  const Eigen::Index nl = Eigen::Index(ws.leaves.size());
+  out.gaussians.means.resize(3, nl);
+  out.gaussians.variances.resize(nl);
+  out.gaussians.weights.setOnes(nl);
+  out.point_counts.resize(nl);
+  out.levels.resize(nl);
+  for (Eigen::Index j = 0; j < nl; ++j) {
+    const Leaf& f = ws.leaves[std::size_t(j)];
+    out.gaussians.means(0, j) = Scalar(f.mx);
+    out.gaussians.means(1, j) = Scalar(f.my);
+    out.gaussians.means(2, j) = Scalar(f.mz);
+    const double half = 0.5 * side / double(1u << f.level);
+    out.gaussians.variances[j] = Scalar(half * half);
+    out.point_counts[j] = f.count;
+    out.levels[j] = f.level;
+  }
+  if (assign_points) {
+    out.point_leaf.setConstant(n, -1);
+    for (Eigen::Index j = 0; j < nl; ++j) {
+      const Leaf& f = ws.leaves[std::size_t(j)];
+      for (std::uint32_t k = ws.fine_begin[f.fine_a]; k < ws.fine_begin[f.fine_b]; ++k)
+        out.point_leaf[Eigen::Index(ws.keys[k] & 0xffffffffu)] = int(j);
+    }
+  } else {
+    out.point_leaf.resize(0);
+  }
+}
+
+}  // namespace internal
+
+/// §7.2 octree partition of `points` (3 × N, metres) into an isotropic SoG; see the file comment
+/// for the exact rule. Non-finite points are skipped and counted; an empty (or all-invalid)
+/// cloud gives an empty result. Throws std::invalid_argument for invalid options. With
+/// assign_points, OctreeResult::point_leaf maps each input point to its leaf.
+template <class Scalar>
+OctreeResult<Scalar> octree_partition(const Points3<Scalar>& points, const OctreeOptions<Scalar>& opt,
+                                      OctreeWorkspace<Scalar>& ws, bool assign_points = false) {
+  opt.validate();
+  OctreeResult<Scalar> out;
+  const Eigen::Index n = points.cols();
+  internal::octree_partition_into(points.row(0).data(), points.row(1).data(), points.row(2).data(), n, opt, ws, out,
+                                  assign_points);
+  return out;
+}
+
+/// As above with a temporary workspace.
+template <class Scalar>
+OctreeResult<Scalar> octree_partition(const Points3<Scalar>& points, const OctreeOptions<Scalar>& opt = {},
+                                      bool assign_points = false) {
+  OctreeWorkspace<Scalar> ws;
+  return octree_partition(points, opt, ws, assign_points);
+}
+
+}  // namespace gkc
