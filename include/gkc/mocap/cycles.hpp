@@ -1,0 +1,181 @@
+/// @file
+/// Gait-cycle detection from femur flexion, cycle resampling with angle-aware interpolation.
+#pragma once
+
+#include <gkc/mocap/gait.hpp>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gkc {
+
+/// Which heel strike starts a cycle.
+enum class CycleStart : std::uint8_t {
+  left,   ///< left hip most flexed relative to the right (≈ left heel strike)
+  right,  ///< the opposite extremum (≈ right heel strike, half a cycle later)
+  both,   ///< both kinds, sorted by start (overlapping by half a cycle)
+};
+
+/// One gait cycle in (fractional) frame indices: [start, end), from one heel strike of `side` to
+/// the next one of the same side.
+struct GaitCycle {
+  double start = 0;
+  double end = 0;
+  CycleStart side = CycleStart::left;  ///< left or right
+  double frames() const { return end - start; }
+};
+
+/// Options of detect_gait_cycles.
+struct CycleDetectionOptions {
+  double smoothing_s = 0.1;        ///< moving-average window of the flexion signal (s), default 0.1
+  double min_period_s = 0.4;       ///< shortest accepted cycle (s), default 0.4
+  double max_period_s = 2.5;       ///< longest accepted cycle (s), default 2.5
+  CycleStart start = CycleStart::left;  ///< which heel strike starts a cycle, default left
+  double min_amplitude_deg = 15;   ///< swing of the flexion difference that makes an extremum (hysteresis ×2), default 15°
+  void validate() const {
+    if (!(smoothing_s >= 0)) throw std::invalid_argument("CycleDetectionOptions.smoothing_s must be >= 0");
+    if (!(min_period_s > 0) || !(max_period_s > min_period_s))
+      throw std::invalid_argument("CycleDetectionOptions: need 0 < min_period_s < max_period_s");
+    if (!(min_amplitude_deg >= 0)) throw std::invalid_argument("CycleDetectionOptions.min_amplitude_deg must be >= 0");
+  }
+};
+
+namespace internal {
+inline Eigen::VectorXd moving_average(const Eigen::VectorXd& x, int half) {
+  const Eigen::Index n = x.size();
+  Eigen::VectorXd c(n + 1);
+  c[0] = 0;
+  for (Eigen::Index i = 0; i < n; ++i) c[i + 1] = c[i] + x[i];
+  Eigen::VectorXd y(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index a = std::max<Eigen::Index>(0, i - half), b = std::min<Eigen::Index>(n, i + half + 1);
+    y[i] = (c[b] - c[a]) / static_cast<double>(b - a);
+  }
+  return y;
+}
+}  // namespace internal
+
+/// Walking cycles of a gait sequence (46 × frames, gait_layout()) sampled every `frame_time` s.
+/// Signal: d(t) = lfemur.rx − rfemur.rx (CMU: negative rx is hip flexion), moving-averaged.
+/// Extrema of d are found with hysteresis min_amplitude_deg / 2 (an extremum counts once d has moved
+/// that far back from it, and the first one only if d rose or fell that far before it; extrema on the
+/// first or last frame do not count) and located to
+/// sub-frame precision by a parabola through the three samples around each. Minima are left heel
+/// strikes (left thigh furthest forward relative to the right), maxima right heel strikes. A cycle
+/// runs between consecutive same-side extrema whose distance is within [min_period_s,
+/// max_period_s] and whose opposite extremum lies within the middle half of it (symmetric gait;
+/// standing, shuffling and turning stretches fail these tests). Returns cycles sorted by start.
+template <class Derived>
+std::vector<GaitCycle> detect_gait_cycles(const Eigen::MatrixBase<Derived>& gait, double frame_time,
+                                          const CycleDetectionOptions& options = {}) {
+  options.validate();
+  if (gait.rows() != gait_dimension)
+    throw std::invalid_argument("detect_gait_cycles: gait has " + std::to_string(gait.rows()) + " rows, expected " +
+                                std::to_string(gait_dimension));
+  if (!(frame_time > 0)) throw std::invalid_argument("detect_gait_cycles: frame_time must be positive");
+  if (!gait.allFinite()) throw std::invalid_argument("detect_gait_cycles: gait contains NaN or inf");
+  std::vector<GaitCycle> cycles;
+  const Eigen::Index n = gait.cols();
+  if (n < 4) return cycles;
+  Eigen::VectorXd d = (gait.row(gait_index::lfemur_rx) - gait.row(gait_index::rfemur_rx)).transpose().template cast<double>();
+  d = internal::moving_average(d, static_cast<int>(std::lround(0.5 * options.smoothing_s / frame_time)));
+  // Alternating extrema with hysteresis h: (fractional frame, +1 max / −1 min).
+  const double h = 0.5 * options.min_amplitude_deg;
+  std::vector<std::pair<double, int>> ext;
+  auto refine = [&](Eigen::Index i) {
+    const double den = d[i - 1] - 2 * d[i] + d[i + 1];
+    return static_cast<double>(i) + (std::abs(den) > 0 ? 0.5 * (d[i - 1] - d[i + 1]) / den : 0.0);
+  };
+  Eigen::Index lo = 0, hi = 0;
+  int dir = 0;  // +1 looking for a maximum, −1 for a minimum, 0 undecided
+  for (Eigen::Index i = 1; i < n; ++i) {
+    if (d[i] > d[hi]) hi = i;
+    if (d[i] < d[lo]) lo = i;
+    if (dir >= 0 && d[i] < d[hi] - h) {  // maximum at hi confirmed
+      if (hi > 0 && hi < n - 1 && (dir == 1 || d[hi] - d.head(hi + 1).minCoeff() > h)) ext.emplace_back(refine(hi), +1);
+      dir = -1;
+      lo = i;
+    } else if (dir <= 0 && d[i] > d[lo] + h) {  // minimum at lo confirmed
+      if (lo > 0 && lo < n - 1 && (dir == -1 || d.head(lo + 1).maxCoeff() - d[lo] > h)) ext.emplace_back(refine(lo), -1);
+      dir = 1;
+      hi = i;
+    }
+  }
+  const double min_len = options.min_period_s / frame_time, max_len = options.max_period_s / frame_time;
+  for (std::size_t k = 0; k + 2 < ext.size(); ++k) {
+    const CycleStart side = ext[k].second < 0 ? CycleStart::left : CycleStart::right;
+    if (options.start != CycleStart::both && options.start != side) continue;
+    const double len = ext[k + 2].first - ext[k].first;
+    const double mid = (ext[k + 1].first - ext[k].first) / len;
+    if (len < min_len || len > max_len || mid < 0.25 || mid > 0.75) continue;
+    cycles.push_back({ext[k].first, ext[k + 2].first, side});
+  }
+  return cycles;
+}
+
+/// Angles made continuous along each row (consecutive differences wrapped into (−180°, 180°]),
+/// for rows ≥ gait_index::first_angle; translation rows unchanged.
+template <class Derived>
+Eigen::MatrixXd unwrap_gait_angles(const Eigen::MatrixBase<Derived>& gait) {
+  Eigen::MatrixXd g = gait.template cast<double>();
+  for (Eigen::Index r = gait_index::first_angle; r < g.rows(); ++r)
+    for (Eigen::Index f = 1; f < g.cols(); ++f) g(r, f) -= 360.0 * std::round((g(r, f) - g(r, f - 1)) / 360.0);
+  return g;
+}
+
+/// Options of resample_cycle.
+struct ResampleOptions {
+  int poses = 30;         ///< poses per cycle, default 30 (§3.4.1)
+  bool endpoint = false;  ///< false: times start + i·T/poses (periodic; pose `poses` would be the next cycle's first);
+                          ///< true: start + i·T/(poses − 1), last pose = the cycle's end
+  void validate() const {
+    if (poses < 2) throw std::invalid_argument("ResampleOptions.poses must be >= 2");
+  }
+};
+
+/// Resamples one cycle of `gait` (46 × frames) to options.poses poses by linear interpolation in
+/// time of the unwrapped angles (so a joint crossing ±180° interpolates through 180°, not through
+/// 0°); each angle row is then shifted by a multiple of 360° so its mean lies in (−180°, 180°].
+/// Translation rows are interpolated as they are (mm). Throws std::invalid_argument when the
+/// cycle lies outside the sequence.
+template <class Derived>
+Eigen::MatrixXd resample_cycle(const Eigen::MatrixBase<Derived>& gait, const GaitCycle& cycle, const ResampleOptions& options = {}) {
+  options.validate();
+  if (gait.rows() != gait_dimension) throw std::invalid_argument("resample_cycle: gait must have 46 rows");
+  if (!(cycle.start >= 0) || !(cycle.end > cycle.start) || cycle.end > static_cast<double>(gait.cols() - 1))
+    throw std::invalid_argument("resample_cycle: cycle [" + std::to_string(cycle.start) + ", " + std::to_string(cycle.end) +
+                                "] is not inside frames [0, " + std::to_string(gait.cols() - 1) + "]");
+  const Eigen::Index a = static_cast<Eigen::Index>(std::floor(cycle.start));
+  const Eigen::Index b = static_cast<Eigen::Index>(std::ceil(cycle.end));
+  const Eigen::MatrixXd u = unwrap_gait_angles(gait.middleCols(a, b - a + 1));
+  Eigen::MatrixXd out(gait_dimension, options.poses);
+  const double step = cycle.frames() / (options.endpoint ? options.poses - 1 : options.poses);
+  for (int i = 0; i < options.poses; ++i) {
+    const double t = std::min(cycle.start + i * step, cycle.end) - static_cast<double>(a);
+    const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(std::floor(t)), u.cols() - 2);
+    const double w = t - static_cast<double>(k);
+    out.col(i) = (1.0 - w) * u.col(k) + w * u.col(k + 1);
+  }
+  for (Eigen::Index r = gait_index::first_angle; r < gait_dimension; ++r) {
+    const double mean = out.row(r).mean();
+    out.row(r).array() -= 360.0 * std::ceil((mean - 180.0) / 360.0);
+  }
+  return out;
+}
+
+/// Every detected cycle of a sequence, resampled (detect_gait_cycles then resample_cycle).
+template <class Derived>
+std::vector<Eigen::MatrixXd> extract_gait_cycles(const Eigen::MatrixBase<Derived>& gait, double frame_time,
+                                                 const ResampleOptions& resample = {},
+                                                 const CycleDetectionOptions& detection = {}) {
+  std::vector<Eigen::MatrixXd> out;
+  for (const GaitCycle& c : detect_gait_cycles(gait, frame_time, detection)) out.push_back(resample_cycle(gait, c, resample));
+  return out;
+}
+
+}  // namespace gkc
