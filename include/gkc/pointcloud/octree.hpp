@@ -20,9 +20,10 @@
 /// - Leaves with fewer than min_points points are dropped and counted (isolated outliers and
 ///   flying pixels at silhouette edges produce such leaves).
 ///
-/// Implementation: each point gets the Morton code of its cell at level max_level; the keys are
-/// radix sorted; cell statistics (count, Σp, Σd, Σd², in double) are accumulated in one pass over
-/// the sorted points and merged bottom-up; the split rule is then applied top-down on the cells.
+/// Implementation: each point gets the Morton code of its cell at level max_level; statistics
+/// (count, Σp, Σd, Σd², in double) are accumulated over runs of consecutive points in one cell,
+/// the runs are radix sorted by code and merged into cells bottom-up; the split rule is then
+/// applied top-down on the cells.
 /// Cost O(N) plus O(cells); all buffers live in an OctreeWorkspace that can be reused.
 #pragma once
 
@@ -107,7 +108,9 @@ struct OctreeWorkspace {
     std::uint32_t first_fine;   ///< Index of the first finest-level descendant.
     double sd, sdd, sx, sy, sz;  ///< Σ(d − d_ref), Σ(d − d_ref)², Σx, Σy, Σz.
   };
-  std::vector<std::uint64_t> keys, keys_tmp;  ///< (code << 32) | point index.
+  std::vector<Cell> segments;                 ///< Runs of input points in one finest cell (first_child = first point).
+  std::vector<std::uint64_t> keys, keys_tmp;  ///< (code << 32) | segment index.
+  std::vector<std::uint32_t> codes;           ///< Finest-cell Morton code of each input point.
   std::vector<std::vector<Cell>> levels;      ///< Cells of each level, Morton order (+ sentinel).
   std::vector<std::uint32_t> fine_begin;      ///< Sorted-key offset of each finest cell (+ end).
   std::vector<std::pair<int, std::uint32_t>> stack;
@@ -121,6 +124,38 @@ struct OctreeWorkspace {
 };
 
 namespace internal {
+
+/// True iff all three are finite (NaN or ±Inf times 0 is NaN; a finite value times 0 is 0).
+template <class Scalar>
+inline bool finite3(Scalar a, Scalar b, Scalar c) {
+  return a * Scalar(0) + b * Scalar(0) + c * Scalar(0) == Scalar(0);
+}
+
+/// lo = min(lo, v[i]), hi = max(hi, v[i]) over i < n (all finite), in 16 independent lanes.
+template <class Scalar>
+void minmax_lanes(const Scalar* v, Eigen::Index n, Scalar& lo, Scalar& hi) {
+  constexpr int kLanes = 16;
+  Scalar l[kLanes], h[kLanes];
+  for (int k = 0; k < kLanes; ++k) {
+    l[k] = lo;
+    h[k] = hi;
+  }
+  const Eigen::Index blocks = n / kLanes;
+  for (Eigen::Index b = 0; b < blocks; ++b)
+    for (int k = 0; k < kLanes; ++k) {
+      const Scalar a = v[b * kLanes + k];
+      l[k] = a < l[k] ? a : l[k];
+      h[k] = a > h[k] ? a : h[k];
+    }
+  for (int k = 0; k < kLanes; ++k) {
+    lo = std::min(lo, l[k]);
+    hi = std::max(hi, h[k]);
+  }
+  for (Eigen::Index i = blocks * kLanes; i < n; ++i) {
+    lo = std::min(lo, v[i]);
+    hi = std::max(hi, v[i]);
+  }
+}
 
 inline std::uint32_t morton_spread3(std::uint32_t x) {
   x &= 0x3ffu;
@@ -139,9 +174,14 @@ inline void radix_sort_codes(std::vector<std::uint64_t>& keys, std::vector<std::
   const int digit = (bits + passes - 1) / passes;
   const std::uint32_t buckets = 1u << digit, mask = buckets - 1;
   hist.assign(std::size_t(passes) * buckets, 0u);
+  std::uint32_t* h0 = hist.data();
+  std::uint32_t* h1 = passes > 1 ? h0 + buckets : h0;
+  std::uint32_t* h2 = passes > 2 ? h0 + 2 * buckets : h0;
   for (std::size_t i = 0; i < m; ++i) {
     const std::uint32_t c = std::uint32_t(keys[i] >> 32);
-    for (int p = 0; p < passes; ++p) ++hist[std::size_t(p) * buckets + ((c >> (p * digit)) & mask)];
+    ++h0[c & mask];
+    if (passes > 1) ++h1[(c >> digit) & mask];
+    if (passes > 2) ++h2[(c >> (2 * digit)) & mask];
   }
   for (int p = 0; p < passes; ++p) {
     std::uint32_t* h = hist.data() + std::size_t(p) * buckets;
@@ -183,21 +223,31 @@ void octree_partition_into(const Scalar* x, const Scalar* y, const Scalar* z, Ei
     for (int a = 0; a < 3; ++a) o[a] = double(opt.root->origin[a]);
     side = double(opt.root->side);
   } else {
-    double lo[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-                    std::numeric_limits<double>::infinity()};
-    double hi[3] = {-lo[0], -lo[1], -lo[2]};
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double p[3] = {double(x[i]), double(y[i]), double(z[i])};
-      if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) continue;
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(lo[a], p[a]);
-        hi[a] = std::max(hi[a], p[a]);
+    // Bounding box of the finite points. Clouds from depth images have none invalid: then each
+    // axis is a plain min/max over 16 lanes, which vectorises.
+    const Scalar inf = std::numeric_limits<Scalar>::infinity();
+    Scalar lo[3] = {inf, inf, inf}, hi[3] = {-inf, -inf, -inf};
+    Eigen::Index bad = 0;
+    for (Eigen::Index i = 0; i < n; ++i) bad += finite3(x[i], y[i], z[i]) ? 0 : 1;
+    if (bad == 0) {
+      minmax_lanes(x, n, lo[0], hi[0]);
+      minmax_lanes(y, n, lo[1], hi[1]);
+      minmax_lanes(z, n, lo[2], hi[2]);
+    } else {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if (!finite3(x[i], y[i], z[i])) continue;
+        lo[0] = std::min(lo[0], x[i]);
+        lo[1] = std::min(lo[1], y[i]);
+        lo[2] = std::min(lo[2], z[i]);
+        hi[0] = std::max(hi[0], x[i]);
+        hi[1] = std::max(hi[1], y[i]);
+        hi[2] = std::max(hi[2], z[i]);
       }
     }
     side = double(opt.min_root_side);
     if (lo[0] <= hi[0]) {
-      side = std::max({side, hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-      for (int a = 0; a < 3; ++a) o[a] = 0.5 * (lo[a] + hi[a]) - 0.5 * side;
+      for (int a = 0; a < 3; ++a) side = std::max(side, double(hi[a]) - double(lo[a]));
+      for (int a = 0; a < 3; ++a) o[a] = 0.5 * (double(lo[a]) + double(hi[a])) - 0.5 * side;
     } else {
       o[0] = o[1] = o[2] = 0;
     }
@@ -207,46 +257,43 @@ void octree_partition_into(const Scalar* x, const Scalar* y, const Scalar* z, Ei
   const double u[3] = {double(opt.depth_direction[0]), double(opt.depth_direction[1]), double(opt.depth_direction[2])};
   const double d_ref = u[0] * (o[0] + 0.5 * side) + u[1] * (o[1] + 0.5 * side) + u[2] * (o[2] + 0.5 * side);
 
-  // Morton keys of the finest cells.
-  if (ws.keys.size() < std::size_t(n)) {
-    ws.keys.resize(std::size_t(n));
-    ws.keys_tmp.resize(std::size_t(n));
-  }
+  // Morton codes of the finest cells, branch-free so that the loop vectorises; kInvalid and
+  // kOutside mark skipped points. A fixed root rejects points outside it; the automatic root
+  // contains every finite point up to rounding, so its faces are clamped.
+  constexpr std::uint32_t kInvalid = 0xffffffffu, kOutside = 0xfffffffeu;
+  if (ws.codes.size() < std::size_t(n)) ws.codes.resize(std::size_t(n));
   const double scale = double(cells) / side;
-  const bool fixed_root = opt.root.has_value();
-  std::size_t m = 0;
+  const std::uint32_t fixed_root = opt.root.has_value() ? 1u : 0u;
+  const double top = double(cells - 1), fcells = double(cells);
+  const double o0 = o[0], o1 = o[1], o2 = o[2];
+  std::uint32_t* codes = ws.codes.data();
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double t[3] = {(double(x[i]) - o[0]) * scale, (double(y[i]) - o[1]) * scale, (double(z[i]) - o[2]) * scale};
-    if (!(std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]))) {
-      ++out.skipped_invalid;
-      continue;
-    }
-    // A fixed root rejects points outside it; the automatic root contains every point up to
-    // rounding, so its faces are clamped.
-    if (fixed_root && !(t[0] >= 0 && t[1] >= 0 && t[2] >= 0 && t[0] <= cells && t[1] <= cells && t[2] <= cells)) {
-      ++out.outside_root;
-      continue;
-    }
-    std::uint32_t c[3];
-    for (int a = 0; a < 3; ++a) c[a] = std::uint32_t(std::clamp(t[a], 0.0, double(cells - 1)));
-    const std::uint32_t code = morton_spread3(c[0]) | (morton_spread3(c[1]) << 1) | (morton_spread3(c[2]) << 2);
-    ws.keys[m++] = (std::uint64_t(code) << 32) | std::uint64_t(i);
+    const double tx = (double(x[i]) - o0) * scale, ty = (double(y[i]) - o1) * scale, tz = (double(z[i]) - o2) * scale;
+    const bool inside = (tx >= 0) & (ty >= 0) & (tz >= 0) & (tx <= fcells) & (ty <= fcells) & (tz <= fcells);
+    const std::uint32_t cx = std::uint32_t(int(std::min(std::max(tx, 0.0), top)));
+    const std::uint32_t cy = std::uint32_t(int(std::min(std::max(ty, 0.0), top)));
+    const std::uint32_t cz = std::uint32_t(int(std::min(std::max(tz, 0.0), top)));
+    const std::uint32_t code = morton_spread3(cx) | (morton_spread3(cy) << 1) | (morton_spread3(cz) << 2);
+    const std::uint32_t bad = std::uint32_t(!finite3(x[i], y[i], z[i]));
+    const std::uint32_t outside = fixed_root & std::uint32_t(!inside);
+    codes[i] = ((code & (outside - 1u)) | (kOutside & (0u - outside))) | (0u - bad);
   }
-  radix_sort_codes(ws.keys, ws.keys_tmp, ws.hist, m, 3 * L);
 
-  // Finest cells: one pass over the sorted points.
-  if (ws.levels.size() < std::size_t(L + 1)) ws.levels.resize(std::size_t(L + 1));
-  for (auto& lv : ws.levels) lv.clear();
-  ws.fine_begin.clear();
-  std::vector<Cell>& fine = ws.levels[std::size_t(L)];
-  for (std::size_t j = 0; j < m;) {
-    const std::uint32_t code = std::uint32_t(ws.keys[j] >> 32);
-    Cell cell{code, 0, 0, std::uint32_t(fine.size()), 0, 0, 0, 0, 0};
-    ws.fine_begin.push_back(std::uint32_t(j));
+  // Segments: maximal runs of consecutive input points in one finest cell. A depth image in raster
+  // order has a few points per run, so the sort below handles several times fewer items than
+  // points and the statistics are accumulated in input order (no gather).
+  ws.segments.clear();
+  for (Eigen::Index i = 0; i < n;) {
+    const std::uint32_t code = codes[i];
+    if (code >= kOutside) {
+      out.skipped_invalid += code == kInvalid ? 1 : 0;
+      out.outside_root += code == kOutside ? 1 : 0;
+      ++i;
+      continue;
+    }
     double sd = 0, sdd = 0, sx = 0, sy = 0, sz = 0;
-    std::size_t k = j;
-    for (; k < m && std::uint32_t(ws.keys[k] >> 32) == code; ++k) {
-      const std::size_t i = std::size_t(ws.keys[k] & 0xffffffffu);
+    const Eigen::Index first = i;
+    for (; i < n && codes[i] == code; ++i) {
       const double px = double(x[i]), py = double(y[i]), pz = double(z[i]);
       const double d = u[0] * px + u[1] * py + u[2] * pz - d_ref;
       sd += d;
@@ -255,12 +302,45 @@ void octree_partition_into(const Scalar* x, const Scalar* y, const Scalar* z, Ei
       sy += py;
       sz += pz;
     }
-    cell.count = std::uint32_t(k - j);
-    cell.sd = sd;
-    cell.sdd = sdd;
-    cell.sx = sx;
-    cell.sy = sy;
-    cell.sz = sz;
+    ws.segments.emplace_back();  // fields written one by one: a whole-struct copy stalls store forwarding
+    Cell& sg = ws.segments.back();
+    sg.code = code;
+    sg.count = std::uint32_t(i - first);
+    sg.first_child = std::uint32_t(first);
+    sg.first_fine = 0;
+    sg.sd = sd;
+    sg.sdd = sdd;
+    sg.sx = sx;
+    sg.sy = sy;
+    sg.sz = sz;
+  }
+  const std::size_t m = ws.segments.size();
+  if (ws.keys.size() < m) {
+    ws.keys.resize(m);
+    ws.keys_tmp.resize(m);
+  }
+  for (std::size_t j = 0; j < m; ++j) ws.keys[j] = (std::uint64_t(ws.segments[j].code) << 32) | std::uint64_t(j);
+  radix_sort_codes(ws.keys, ws.keys_tmp, ws.hist, m, 3 * L);
+
+  // Finest cells: runs of equal code among the sorted segments.
+  if (ws.levels.size() < std::size_t(L + 1)) ws.levels.resize(std::size_t(L + 1));
+  for (auto& lv : ws.levels) lv.clear();
+  ws.fine_begin.clear();
+  std::vector<Cell>& fine = ws.levels[std::size_t(L)];
+  for (std::size_t j = 0; j < m;) {
+    const std::uint32_t code = std::uint32_t(ws.keys[j] >> 32);
+    Cell cell{code, 0, 0, std::uint32_t(fine.size()), 0, 0, 0, 0, 0};
+    ws.fine_begin.push_back(std::uint32_t(j));
+    std::size_t k = j;
+    for (; k < m && std::uint32_t(ws.keys[k] >> 32) == code; ++k) {
+      const Cell& sg = ws.segments[std::size_t(ws.keys[k] & 0xffffffffu)];
+      cell.count += sg.count;
+      cell.sd += sg.sd;
+      cell.sdd += sg.sdd;
+      cell.sx += sg.sx;
+      cell.sy += sg.sy;
+      cell.sz += sg.sz;
+    }
     fine.push_back(cell);
     j = k;
   }
@@ -340,8 +420,10 @@ void octree_partition_into(const Scalar* x, const Scalar* y, const Scalar* z, Ei
     out.point_leaf.setConstant(n, -1);
     for (Eigen::Index j = 0; j < nl; ++j) {
       const Leaf& f = ws.leaves[std::size_t(j)];
-      for (std::uint32_t k = ws.fine_begin[f.fine_a]; k < ws.fine_begin[f.fine_b]; ++k)
-        out.point_leaf[Eigen::Index(ws.keys[k] & 0xffffffffu)] = int(j);
+      for (std::uint32_t k = ws.fine_begin[f.fine_a]; k < ws.fine_begin[f.fine_b]; ++k) {
+        const Cell& sg = ws.segments[std::size_t(ws.keys[k] & 0xffffffffu)];
+        out.point_leaf.segment(Eigen::Index(sg.first_child), Eigen::Index(sg.count)).setConstant(int(j));
+      }
     }
   } else {
     out.point_leaf.resize(0);
