@@ -1,0 +1,121 @@
+#include <catch2/catch.hpp>
+#include <gkc/gp/kernels.hpp>
+#include <gkc/testing/finite_difference.hpp>
+#include <gkc/testing/tolerance.hpp>
+
+#include <random>
+
+namespace {
+
+using gkc::testing::central_difference_gradient;
+using gkc::testing::relative_error;
+
+Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> n01;
+  Eigen::MatrixXd m(r, c);
+  for (Eigen::Index j = 0; j < c; ++j)
+    for (Eigen::Index i = 0; i < r; ++i) m(i, j) = n01(gen);
+  return m;
+}
+
+// L(K) = Σ_ij C_ij K_ij with a fixed symmetric C, so ∂L/∂K = C.
+template <class Kernel>
+double objective(const Kernel& k, const Eigen::MatrixXd& x, const Eigen::MatrixXd& c) {
+  using S = double;
+  gkc::gp::Matrix<S> km(x.rows(), x.rows());
+  gkc::gp::kernel_matrix(k, x, km);
+  return (c.array() * km.array()).sum();
+}
+
+template <template <class> class... Parts>
+void check_sum_gradients(double tol_double, double tol_float) {
+  const Eigen::Index n = 7, d = 3;
+  const Eigen::MatrixXd x = random_matrix(n, d, 3) * 0.7;
+  Eigen::MatrixXd c = random_matrix(n, n, 4);
+  c = (c + c.transpose()).eval();
+  gkc::gp::SumKernel<double, Parts...> kd;
+  Eigen::VectorXd theta(kd.num_parameters);
+  for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = 0.3 - 0.2 * double(i);
+  gkc::gp::set_parameters(kd, theta);
+
+  // analytic, in double and float
+  auto analytic = [&](auto scalar_tag) {
+    using S = decltype(scalar_tag);
+    gkc::gp::SumKernel<S, Parts...> k;
+    gkc::gp::set_parameters(k, theta);
+    const gkc::gp::Matrix<S> xs = x.cast<S>(), cs = c.cast<S>();
+    gkc::gp::Matrix<S> dx = gkc::gp::Matrix<S>::Zero(n, d);
+    gkc::gp::Vector<S> dt = gkc::gp::Vector<S>::Zero(k.num_parameters);
+    gkc::gp::kernel_gradients(k, xs, cs, dx, dt.data());
+    Eigen::VectorXd out(n * d + k.num_parameters);
+    out << Eigen::Map<const gkc::gp::Vector<S>>(dx.data(), n * d).template cast<double>(), dt.template cast<double>();
+    return out;
+  };
+  Eigen::VectorXd v0(n * d + kd.num_parameters);
+  v0 << Eigen::Map<const Eigen::VectorXd>(x.data(), n * d), theta;
+  const Eigen::VectorXd numeric = central_difference_gradient(
+      [&](const Eigen::VectorXd& v) {
+        gkc::gp::SumKernel<double, Parts...> k;
+        gkc::gp::set_parameters(k, v.tail(k.num_parameters));
+        const Eigen::MatrixXd xv = Eigen::Map<const Eigen::MatrixXd>(v.data(), n, d);
+        return objective(k, xv, c);
+      },
+      v0);
+  INFO((gkc::gp::SumKernel<double, Parts...>::name()));
+  CHECK(relative_error(analytic(double{}), numeric) < tol_double);
+  CHECK(relative_error(analytic(float{}), numeric) < tol_float);
+}
+
+}  // namespace
+
+TEST_CASE("kernel gradients wrt inputs and log hyperparameters match central differences", "[gp][kernels]") {
+  const double td = gkc::testing::Tolerance<double>::gradient, tf = gkc::testing::Tolerance<float>::gradient;
+  check_sum_gradients<gkc::gp::RbfKernel>(td, tf);
+  check_sum_gradients<gkc::gp::LinearKernel>(td, tf);
+  check_sum_gradients<gkc::gp::BiasKernel>(td, tf);
+  check_sum_gradients<gkc::gp::WhiteKernel>(td, tf);
+  check_sum_gradients<gkc::gp::RbfKernel, gkc::gp::BiasKernel, gkc::gp::WhiteKernel>(td, tf);
+  check_sum_gradients<gkc::gp::RbfKernel, gkc::gp::LinearKernel, gkc::gp::WhiteKernel>(td, tf);
+}
+
+TEMPLATE_TEST_CASE("kernel values follow their closed forms", "[gp][kernels]", float, double) {
+  using S = TestType;
+  gkc::gp::Matrix<S> x(3, 2);
+  x << 0, 0, 1, 0, 0, 2;
+  gkc::gp::RbfBiasWhite<S> k;
+  k.template part<0>() = gkc::gp::RbfKernel<S>(S(2), S(0.5));
+  k.template part<1>() = gkc::gp::BiasKernel<S>(S(0.25));
+  k.template part<2>() = gkc::gp::WhiteKernel<S>(S(0.1));
+  gkc::gp::Matrix<S> km(3, 3);
+  gkc::gp::kernel_matrix(k, x, km);
+  CHECK(double(km(0, 0)) == Approx(2 + 0.25 + 0.1).epsilon(1e-6));
+  CHECK(double(km(1, 0)) == Approx(2 * std::exp(-0.25) + 0.25).epsilon(1e-6));
+  CHECK(double(km(0, 2)) == Approx(2 * std::exp(-1.0) + 0.25).epsilon(1e-6));
+  CHECK(double(km(2, 1)) == Approx(2 * std::exp(-1.25) + 0.25).epsilon(1e-6));
+  // cross covariance has no white noise; the diagonal has
+  const gkc::gp::Matrix<S> kc = gkc::gp::kernel_cross(k, x, x);
+  CHECK(double(kc(0, 0)) == Approx(2.25).epsilon(1e-6));
+  const gkc::gp::Vector<S> kd = gkc::gp::kernel_diagonal(k, x);
+  CHECK(double(kd(1)) == Approx(2.35).epsilon(1e-6));
+  CHECK(gkc::gp::RbfBiasWhite<S>::name() == "rbf+bias+white");
+
+  gkc::gp::LinearKernel<S> lin(S(3));
+  gkc::gp::kernel_matrix(lin, x, km);
+  CHECK(double(km(2, 2)) == Approx(12).epsilon(1e-6));
+  CHECK(double(km(1, 2)) == Approx(0).margin(1e-6));
+}
+
+TEST_CASE("hyperprior is the sum of signed log parameters", "[gp][kernels]") {
+  gkc::gp::RbfLinearWhite<double> k;
+  k.part<0>() = gkc::gp::RbfKernel<double>(2.0, 3.0);
+  k.part<1>() = gkc::gp::LinearKernel<double>(5.0);
+  k.part<2>() = gkc::gp::WhiteKernel<double>(0.5);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(4);
+  const double v = gkc::gp::hyperprior(k, g.data());
+  CHECK(v == Approx(std::log(2.0) + std::log(3.0) - std::log(0.5)));
+  CHECK(g(0) == 1);
+  CHECK(g(2) == 0);
+  CHECK(g(3) == -1);
+  CHECK_THROWS_AS(gkc::gp::set_parameters(k, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
