@@ -269,7 +269,8 @@ struct LleEmbedding {
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> coordinates;
   Eigen::VectorXd eigenvalues;  ///< the d eigenvalues used, ascending
   double bottom_eigenvalue = 0; ///< the discarded smallest one (≈ 0; its vector is constant)
-  /// True when the second-smallest eigenvalue is also ≈ 0 (≤ 1e-9·‖M‖₁): the neighbourhood graph
+  /// True when the second-smallest eigenvalue is also ≈ 0 (≤ 1e-12·‖M‖₁; a well-sampled 2-D
+  /// manifold of 1000 points gives ~2e-10·‖M‖₁): the neighbourhood graph
   /// is disconnected and the embedding mixes components' indicator vectors; increase k.
   bool degenerate = false;
   bool converged = false;
@@ -297,7 +298,7 @@ LleEmbedding<Scalar> lle_embedding(const LleWeights<Scalar>& weights, Eigen::Ind
   LleEmbedding<Scalar> out;
   out.bottom_eigenvalue = eig.values(0);
   out.eigenvalues = eig.values.tail(d);
-  out.degenerate = eig.values(1) <= 1e-9 * std::max(norm, 1.0);
+  out.degenerate = eig.values(1) <= 1e-12 * std::max(norm, 1.0);
   out.converged = eig.converged;
   out.iterations = eig.iterations;
   out.method = eig.method;
