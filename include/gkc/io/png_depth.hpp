@@ -1,0 +1,160 @@
+/// @file
+/// 16-bit grayscale PNG depth images through libpng (GKC_HAVE_PNG; link gkc::io).
+///
+/// The usual depth-camera convention: one 16-bit unsigned sample per pixel in sensor units
+/// (millimetres for Kinect and for gkc's sequences; set PinholeIntrinsics::depth_scale), 0 = no
+/// reading. Reading accepts only 16-bit single-channel (gray) PNGs: anything else (8-bit, RGB,
+/// palette, alpha), a truncated or corrupt file and a non-PNG file throw std::runtime_error naming
+/// the file and the problem.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "../pointcloud/depth_image.hpp"
+#include "internal/depth_io_util.hpp"
+
+#ifdef GKC_HAVE_PNG
+#include <png.h>
+#endif
+
+namespace gkc {
+
+#ifdef GKC_HAVE_PNG
+namespace internal {
+
+struct PngFile {
+  std::FILE* f = nullptr;
+  ~PngFile() {
+    if (f) std::fclose(f);
+  }
+};
+
+struct PngError {
+  char message[256] = {0};
+};
+
+extern "C" inline void gkc_png_error(png_structp png, png_const_charp msg) {
+  auto* e = static_cast<PngError*>(png_get_error_ptr(png));
+  std::snprintf(e->message, sizeof(e->message), "%s", msg);
+  png_longjmp(png, 1);
+}
+extern "C" inline void gkc_png_warning(png_structp, png_const_charp) {}
+
+/// The libpng part, free of C++ objects with destructors between setjmp and any longjmp.
+/// Returns an empty string on success, otherwise the problem.
+inline std::string png_read_u16(std::FILE* f, std::uint16_t* (*alloc)(void*, png_uint_32, png_uint_32), void* ctx) {
+  PngError err;
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, gkc_png_error, gkc_png_warning);
+  if (!png) return "cannot create libpng read struct";
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_read_struct(&png, nullptr, nullptr);
+    return "cannot create libpng info struct";
+  }
+  const char* problem = nullptr;
+  char problem_buf[160];
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return std::string("corrupt or truncated PNG (libpng: ") + err.message + ")";
+  }
+  png_init_io(png, f);
+  png_read_info(png, info);
+  const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+  const int depth = png_get_bit_depth(png, info), color = png_get_color_type(png, info);
+  if (depth != 16 || color != PNG_COLOR_TYPE_GRAY) {
+    std::snprintf(problem_buf, sizeof(problem_buf),
+                  "not a 16-bit grayscale depth image (bit depth %d, colour type %d)", depth, color);
+    problem = problem_buf;
+  } else {
+    png_set_swap(png);  // PNG stores 16-bit samples big-endian; we want host (little-endian) order
+    png_read_update_info(png, info);
+    std::uint16_t* rows = alloc(ctx, w, h);
+    for (png_uint_32 v = 0; v < h; ++v) png_read_row(png, reinterpret_cast<png_bytep>(rows + std::size_t(v) * w), nullptr);
+    png_read_end(png, nullptr);
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  return problem ? std::string(problem) : std::string();
+}
+
+inline std::string png_write_u16(std::FILE* f, const std::uint16_t* rows, png_uint_32 w, png_uint_32 h) {
+  PngError err;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, gkc_png_error, gkc_png_warning);
+  if (!png) return "cannot create libpng write struct";
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    return "cannot create libpng info struct";
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return std::string("libpng: ") + err.message;
+  }
+  png_init_io(png, f);
+  png_set_IHDR(png, info, w, h, 16, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  png_set_swap(png);
+  for (png_uint_32 v = 0; v < h; ++v)
+    png_write_row(png, reinterpret_cast<png_const_bytep>(rows + std::size_t(v) * w));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return {};
+}
+
+}  // namespace internal
+
+/// Reads a 16-bit grayscale PNG into a height × width image of raw sensor units.
+inline DepthImage<std::uint16_t> read_png_depth(const std::string& path) {
+  internal::PngFile file;
+  file.f = std::fopen(path.c_str(), "rb");
+  if (!file.f) internal::file_error(path, 0, "cannot open file for reading");
+  unsigned char sig[8];
+  if (std::fread(sig, 1, 8, file.f) != 8 || png_sig_cmp(sig, 0, 8) != 0)
+    internal::file_error(path, 0, "not a PNG file (bad signature)");
+  std::rewind(file.f);
+  DepthImage<std::uint16_t> img;
+  auto alloc = [](void* ctx, png_uint_32 w, png_uint_32 h) -> std::uint16_t* {
+    auto* im = static_cast<DepthImage<std::uint16_t>*>(ctx);
+    im->resize(Eigen::Index(h), Eigen::Index(w));
+    return im->data();
+  };
+  const std::string problem = internal::png_read_u16(file.f, alloc, &img);
+  if (!problem.empty()) internal::file_error(path, 0, problem);
+  return img;
+}
+
+/// Writes a 16-bit grayscale PNG (lossless). Throws std::invalid_argument for an empty image,
+/// std::runtime_error naming the file if it cannot be written.
+template <class Derived>
+void write_png_depth(const std::string& path, const Eigen::DenseBase<Derived>& image) {
+  static_assert(std::is_same_v<typename Derived::Scalar, std::uint16_t>, "write_png_depth: 16-bit unsigned pixels");
+  if (image.rows() == 0 || image.cols() == 0) throw std::invalid_argument("write_png_depth: empty image");
+  const DepthImage<std::uint16_t> img = image.derived();  // contiguous row-major copy
+  internal::PngFile file;
+  file.f = std::fopen(path.c_str(), "wb");
+  if (!file.f) internal::file_error(path, 0, "cannot open file for writing");
+  const std::string problem = internal::png_write_u16(file.f, img.data(), png_uint_32(img.cols()), png_uint_32(img.rows()));
+  if (!problem.empty()) internal::file_error(path, 0, problem);
+  if (std::fflush(file.f) != 0) internal::file_error(path, 0, "write error");
+}
+#endif  // GKC_HAVE_PNG
+
+/// Converts a metric depth image (metres; NaN, ±Inf, ≤ 0 mean "no reading") to 16-bit sensor
+/// units: round(z / depth_scale), 0 for no reading, saturating at 65535. Default 1 mm units.
+template <class Derived>
+DepthImage<std::uint16_t> to_depth_units(const Eigen::DenseBase<Derived>& metres, double depth_scale = 0.001) {
+  if (!(depth_scale > 0) || !std::isfinite(depth_scale))
+    throw std::invalid_argument("to_depth_units: depth_scale must be finite and > 0");
+  DepthImage<std::uint16_t> out(metres.rows(), metres.cols());
+  for (Eigen::Index v = 0; v < metres.rows(); ++v)
+    for (Eigen::Index u = 0; u < metres.cols(); ++u) {
+      const double z = double(metres.derived()(v, u));
+      out(v, u) = (z > 0 && std::isfinite(z)) ? std::uint16_t(std::min(65535.0, std::round(z / depth_scale))) : 0;
+    }
+  return out;
+}
+
+}  // namespace gkc
