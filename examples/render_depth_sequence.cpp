@@ -1,0 +1,69 @@
+// Renders a short synthetic walking sequence at 176×144 (SMMC-10's ToF resolution) and writes
+// each frame as a 16-bit binary PGM (P5, big-endian, millimetres, 0 = invalid) plus joints.csv
+// with the ground-truth world joint positions (metres).
+//
+// Usage: render_depth_sequence [output_dir]   (default: <temp dir>/gkc_render_depth_sequence)
+#include <gkc/render.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+void write_pgm16(const std::filesystem::path& path, const gkc::render::DepthImage& depth) {
+  std::ofstream out(path, std::ios::binary);
+  out << "P5\n" << depth.cols() << ' ' << depth.rows() << "\n65535\n";
+  std::vector<unsigned char> bytes(2 * static_cast<std::size_t>(depth.size()));
+  for (Eigen::Index i = 0; i < depth.size(); ++i) {  // row-major, most significant byte first
+    bytes[2 * i] = static_cast<unsigned char>(depth.data()[i] >> 8);
+    bytes[2 * i + 1] = static_cast<unsigned char>(depth.data()[i] & 0xff);
+  }
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  namespace fs = std::filesystem;
+  namespace r = gkc::render;
+  const fs::path dir = argc > 1 ? fs::path(argv[1]) : fs::temp_directory_path() / "gkc_render_depth_sequence";
+  fs::create_directories(dir);
+
+  const int frames = 45;  // 1.5 s at 30 fps
+  const r::DepthSequence seq = r::make_depth_sequence(r::MotionKind::walk, frames, /*seed=*/7,
+                                                      r::smmc10_tof_intrinsics());
+
+  std::ofstream csv(dir / "joints.csv");
+  csv << "frame,joint,name,x_m,y_m,z_m\n";
+  long valid = 0;
+  for (int f = 0; f < seq.size(); ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "depth_%04d.pgm", f);
+    write_pgm16(dir / name, seq.frames[f]);
+    valid += (seq.frames[f].array() > 0).count();
+    for (std::size_t j = 0; j < seq.joint_names.size(); ++j)
+      csv << f << ',' << j << ',' << seq.joint_names[j] << ',' << seq.joints[f](0, j) << ','
+          << seq.joints[f](1, j) << ',' << seq.joints[f](2, j) << '\n';
+  }
+  if (!csv) throw std::runtime_error("cannot write " + (dir / "joints.csv").string());
+
+  const int pelvis = 0;
+  const Eigen::Vector3d p0 = seq.joints.front().col(pelvis), p1 = seq.joints.back().col(pelvis);
+  std::cout << "wrote " << seq.size() << " frames of " << seq.camera.intrinsics.width << "x"
+            << seq.camera.intrinsics.height << " (16-bit PGM, mm) and joints.csv (" << seq.joint_names.size()
+            << " joints, m) to " << dir.string() << "\n"
+            << "valid pixels per frame: " << valid / seq.size() << " of "
+            << seq.frames.front().size() << "\n"
+            << "pelvis moved from (" << p0.transpose() << ") to (" << p1.transpose() << ") m\n";
+  return 0;
+} catch (const std::exception& e) {
+  std::cerr << "render_depth_sequence: " << e.what() << "\n";
+  return 1;
+}

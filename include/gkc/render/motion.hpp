@@ -1,0 +1,451 @@
+/// @file
+/// Procedural, seeded motions for the body and hand rigs: walking, arm waving, a 90° turn, a fast
+/// kick, finger flexion, grasping and wrist rotation; ground-truth world joint positions per frame.
+#pragma once
+
+#include <gkc/render/random.hpp>
+#include <gkc/render/rig.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gkc {
+namespace render {
+
+/// The built-in motions. Body: walk, arm_wave, turn, kick; hand: finger_flexion, grasp,
+/// wrist_rotation. Every motion is a smooth function of time whose parameters (tempo, amplitudes,
+/// phases, timing, turn direction, a slow per-joint wobble) are drawn from the seed.
+enum class MotionKind {
+  walk,            ///< gait toward the camera (+z) with hip/knee/ankle and arm-swing profiles, period 1.0–1.2 s
+  arm_wave,        ///< right arm raised, forearm waving side to side at 1.5–2.5 Hz
+  turn,            ///< standing turn of ±90° about the vertical axis (direction from the seed)
+  kick,            ///< fast front kick of the right leg (hip flexion 70–95°, 0.45–0.6 s)
+  finger_flexion,  ///< fingers flex and extend one after another
+  grasp,           ///< fingers and thumb close to a fist and open again
+  wrist_rotation   ///< pronation/supination and flexion of the wrist, fingers relaxed
+};
+
+/// All built-in motion kinds, body first.
+inline std::array<MotionKind, 7> all_motion_kinds() {
+  return {MotionKind::walk,           MotionKind::arm_wave, MotionKind::turn,          MotionKind::kick,
+          MotionKind::finger_flexion, MotionKind::grasp,    MotionKind::wrist_rotation};
+}
+
+/// Lower-case name of a motion kind ("walk", "arm_wave", …).
+inline const char* motion_name(MotionKind kind) {
+  switch (kind) {
+    case MotionKind::walk: return "walk";
+    case MotionKind::arm_wave: return "arm_wave";
+    case MotionKind::turn: return "turn";
+    case MotionKind::kick: return "kick";
+    case MotionKind::finger_flexion: return "finger_flexion";
+    case MotionKind::grasp: return "grasp";
+    case MotionKind::wrist_rotation: return "wrist_rotation";
+  }
+  return "unknown";
+}
+
+/// Which rig a motion drives.
+inline RigKind rig_kind(MotionKind kind) {
+  return kind == MotionKind::finger_flexion || kind == MotionKind::grasp || kind == MotionKind::wrist_rotation
+             ? RigKind::hand
+             : RigKind::body;
+}
+
+/// Options of procedural_motion.
+struct MotionOptions {
+  double fps = 30;             ///< frame rate [1/s]; default 30
+  double jitter_deg = 1.5;     ///< amplitude of the seeded slow per-joint wobble [deg]; default 1.5
+  bool walk_in_place = false;  ///< walk only: no forward progression (treadmill); default false
+
+  /// Throws std::invalid_argument naming the field unless 0 < fps ≤ 1000 and 0 ≤ jitter_deg ≤ 20.
+  void validate() const {
+    if (!(fps > 0 && fps <= 1000)) {
+      std::ostringstream os;
+      os << "gkc::render::MotionOptions: fps = " << fps << " must be in (0, 1000]";
+      throw std::invalid_argument(os.str());
+    }
+    if (!(jitter_deg >= 0 && jitter_deg <= 20)) {
+      std::ostringstream os;
+      os << "gkc::render::MotionOptions: jitter_deg = " << jitter_deg << " must be in [0, 20]";
+      throw std::invalid_argument(os.str());
+    }
+  }
+};
+
+/// A posed sequence: the rig, one RigPose per frame, and the ground truth — every joint's world
+/// position per frame (3 × rig.size(), metres, world frame of BodyRig: y up, floor y = 0).
+/// Body motions keep the lowest point of the surface on the floor in every frame; the walk also
+/// keeps the stance foot from sliding, so the body progresses, and is centred about the origin
+/// over the sequence. Hand motions keep the wrist at the origin.
+struct Motion {
+  BodyRig rig;
+  MotionKind kind = MotionKind::walk;
+  double fps = 30;
+  std::uint64_t seed = 0;
+  std::vector<RigPose> poses;
+  std::vector<Eigen::Matrix3Xd> joint_positions;
+
+  int frames() const { return static_cast<int>(poses.size()); }
+};
+
+namespace internal {
+
+constexpr double pi = 3.14159265358979323846;
+
+inline Eigen::Quaterniond rot(const Eigen::Vector3d& axis, double deg) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(deg * pi / 180.0, axis.normalized()));
+}
+inline Eigen::Quaterniond rx(double deg) { return rot(Eigen::Vector3d::UnitX(), deg); }
+inline Eigen::Quaterniond ry(double deg) { return rot(Eigen::Vector3d::UnitY(), deg); }
+inline Eigen::Quaterniond rz(double deg) { return rot(Eigen::Vector3d::UnitZ(), deg); }
+
+/// Fraction of x in [0, 1).
+inline double frac(double x) { return x - std::floor(x); }
+/// Periodic bump of width w (in cycles) centred on c, for a phase in cycles.
+inline double bump(double phase, double c, double w) {
+  const double d = frac(phase - c + 0.5) - 0.5;
+  return std::exp(-0.5 * (d / w) * (d / w));
+}
+/// 0 below 0, 1 above 1, C¹ smooth in between.
+inline double smoothstep(double x) {
+  x = std::min(1.0, std::max(0.0, x));
+  return x * x * (3 - 2 * x);
+}
+inline double sin2(double x) {
+  const double s = std::sin(x);
+  return s * s;
+}
+
+/// Local joint rotations as quaternions, addressed by joint name.
+class PoseWriter {
+ public:
+  explicit PoseWriter(const BodyRig& rig) : rig_(rig), q_(rig.size(), Eigen::Quaterniond::Identity()) {}
+  void set(const std::string& joint, const Eigen::Quaterniond& q) { q_[rig_.index(joint)] = q; }
+  Eigen::Quaterniond& operator[](int j) { return q_[j]; }
+  void reset() { std::fill(q_.begin(), q_.end(), Eigen::Quaterniond::Identity()); }
+  void write(RigPose& pose) const {
+    pose.rotations.resize(3, rig_.size());
+    for (int j = 0; j < rig_.size(); ++j) pose.rotations.col(j) = vector_from_rotation(q_[j]);
+  }
+
+ private:
+  const BodyRig& rig_;
+  std::vector<Eigen::Quaterniond> q_;
+};
+
+/// Seeded parameters of one motion (a fixed number of draws per kind, in a fixed order).
+struct MotionParameters {
+  double period = 1, phase = 0, a1 = 1, a2 = 1, a3 = 1, t0 = 0, duration = 1, sign = 1;
+};
+
+inline bool is_end_site(const std::string& name) {
+  auto ends_with = [&](const char* s) {
+    const std::string t(s);
+    return name.size() >= t.size() && name.compare(name.size() - t.size(), t.size(), t) == 0;
+  };
+  return ends_with("_tip") || ends_with("_toe") || name == "head_top";
+}
+
+/// Hand joints that flex about one axis only (§6.2): PIP, DIP and the thumb's IP.
+inline bool is_hinge(const BodyRig& rig, int j) {
+  if (rig.kind != RigKind::hand) return false;
+  const std::string& n = rig.names[j];
+  return n.find("_pip") != std::string::npos || n.find("_dip") != std::string::npos || n == "thumb_ip";
+}
+
+/// The flexion axis of a hand joint in its own (rest) frame: x for the fingers, perpendicular to
+/// the thumb in the palm plane for the thumb.
+inline Eigen::Vector3d flexion_axis(const BodyRig& rig, int j) {
+  if (rig.names[j].rfind("thumb", 0) == 0) {
+    // Child bone direction (the next joint is the child in adult_hand_rig order).
+    Eigen::Vector3d d = Eigen::Vector3d::UnitY();
+    if (j + 1 < rig.size() && rig.parents[j + 1] == j) d = rig.offsets.col(j + 1);
+    d.z() = 0;
+    return Eigen::Vector3d(d.y(), -d.x(), 0).normalized();
+  }
+  return Eigen::Vector3d::UnitX();
+}
+
+inline void walk_pose(PoseWriter& w, const BodyRig& rig, const MotionParameters& p, double t) {
+  const double phase_l = frac(t / p.period + p.phase), phase_r = frac(phase_l + 0.5);
+  auto leg = [&](const std::string& side, double phase) {
+    const double hip = p.a1 * (10 + 22 * std::cos(2 * pi * phase));
+    const double knee = p.a2 * (4 + 14 * bump(phase, 0.15, 0.07) + 56 * bump(phase, 0.72, 0.11));
+    const double dorsi = -5 * bump(phase, 0.03, 0.04) + 8 * bump(phase, 0.40, 0.10) - 16 * bump(phase, 0.62, 0.06);
+    w.set(side + "hip", rx(-hip));
+    w.set(side + "knee", rx(knee));
+    w.set(side + "ankle", rx(-dorsi));
+  };
+  leg("left_", phase_l);
+  leg("right_", phase_r);
+  const double arm_l = p.a3 * std::cos(2 * pi * phase_r), arm_r = p.a3 * std::cos(2 * pi * phase_l);
+  w.set("left_shoulder", rx(-arm_l) * rz(-80));
+  w.set("right_shoulder", rx(-arm_r) * rz(80));
+  w.set("left_elbow", ry(-(18 + 0.6 * arm_l)));
+  w.set("right_elbow", ry(18 + 0.6 * arm_r));
+  const double twist = std::cos(2 * pi * phase_l);
+  w.set("pelvis", ry(p.sign * 8) * ry(-4 * twist) * rx(3));
+  w.set("spine", ry(3 * twist));
+  (void)rig;
+}
+
+inline void arm_wave_pose(PoseWriter& w, const MotionParameters& p, double t) {
+  const double raise = smoothstep((t - p.t0) / 0.4);
+  const Eigen::Quaterniond down = rx(-5) * rz(78), up = ry(15) * rz(-p.a2);
+  w.set("right_shoulder", down.slerp(raise, up));
+  const double wave = p.a1 * std::sin(2 * pi * (t - p.t0) / p.period);
+  w.set("right_elbow", rz(-raise * (95 + wave)));
+  w.set("left_shoulder", rz(-80));
+  w.set("left_elbow", ry(-10));
+  w.set("spine", rz(2 * raise * std::sin(pi * t / p.period)));
+}
+
+inline void turn_pose(PoseWriter& w, const MotionParameters& p, double t) {
+  const double s = smoothstep((t - p.t0) / p.duration);
+  w.set("pelvis", ry(p.sign * 90 * s));
+  // Counter-swinging arms and a slight lean into the turn while it happens.
+  const double during = std::sin(pi * s);
+  w.set("left_shoulder", rx(-8 * during) * rz(-80));
+  w.set("right_shoulder", rx(8 * during) * rz(80));
+  w.set("left_elbow", ry(-15));
+  w.set("right_elbow", ry(15));
+  w.set("spine", ry(p.sign * 10 * during));
+}
+
+inline void kick_pose(PoseWriter& w, const MotionParameters& p, double t) {
+  const double s = std::min(1.0, std::max(0.0, (t - p.t0) / p.duration));
+  const double active = (s > 0 && s < 1) ? 1.0 : 0.0;
+  const double hip = active * p.a1 * sin2(pi * s);          // flex up and back down
+  const double knee = active * p.a2 * sin2(2 * pi * s);     // chambered at s = 1/4, 3/4, straight at 1/2
+  w.set("right_hip", rx(-hip));
+  w.set("right_knee", rx(knee));
+  w.set("right_ankle", rx(active * 20 * sin2(pi * s)));     // pointed toes
+  w.set("spine", rx(-8 * active * sin2(pi * s)));           // lean back
+  w.set("left_shoulder", rx(-10) * rz(-55 - 15 * active * sin2(pi * s)));
+  w.set("right_shoulder", rx(10) * rz(55 + 15 * active * sin2(pi * s)));
+  w.set("left_elbow", ry(-35));
+  w.set("right_elbow", ry(35));
+}
+
+inline void finger_flexion_pose(PoseWriter& w, const BodyRig& rig, const MotionParameters& p, double t) {
+  const char* names[4] = {"index", "middle", "ring", "little"};
+  const double spread[4] = {-8, 0, 6, 12};
+  for (int i = 0; i < 4; ++i) {
+    const double g = sin2(pi * (t / p.period - i * p.phase));
+    const double theta = p.a1 * g;
+    const std::string n = names[i];
+    w.set(n + "_mcp", rx(theta) * rz(spread[i] * (1 - g)));
+    w.set(n + "_pip", rx(1.1 * theta));
+    w.set(n + "_dip", rx(0.75 * theta));
+  }
+  const double g = sin2(pi * (t / p.period + p.phase));
+  w.set("thumb_mcp", rot(flexion_axis(rig, rig.index("thumb_mcp")), 25 * g));
+  w.set("thumb_ip", rot(flexion_axis(rig, rig.index("thumb_ip")), 35 * g));
+  w.set("wrist", rx(-8));
+}
+
+inline void grasp_pose(PoseWriter& w, const BodyRig& rig, const MotionParameters& p, double t) {
+  const double g = sin2(pi * t / p.period + p.phase);
+  for (const char* n : {"index", "middle", "ring", "little"}) {
+    const std::string s = n;
+    w.set(s + "_mcp", rx(p.a1 * 80 * g));
+    w.set(s + "_pip", rx(p.a1 * 95 * g));
+    w.set(s + "_dip", rx(p.a1 * 60 * g));
+  }
+  w.set("thumb_cmc", ry(-40 * p.a2 * g));
+  w.set("thumb_mcp", rot(flexion_axis(rig, rig.index("thumb_mcp")), 30 * p.a2 * g));
+  w.set("thumb_ip", rot(flexion_axis(rig, rig.index("thumb_ip")), 45 * p.a2 * g));
+  w.set("wrist", rx(-8));
+}
+
+inline void wrist_rotation_pose(PoseWriter& w, const MotionParameters& p, double t) {
+  w.set("wrist", ry(p.a1 * std::sin(2 * pi * t / p.period)) * rx(p.a2 * std::sin(2 * pi * (t / p.period * 0.7 + p.phase))));
+  for (const char* n : {"index", "middle", "ring", "little"}) {
+    const std::string s = n;
+    w.set(s + "_mcp", rx(p.a3));
+    w.set(s + "_pip", rx(1.2 * p.a3));
+    w.set(s + "_dip", rx(0.8 * p.a3));
+  }
+}
+
+inline MotionParameters draw_parameters(MotionKind kind, double duration, std::mt19937_64& rng) {
+  MotionParameters p;
+  switch (kind) {
+    case MotionKind::walk:
+      p.period = uniform(rng, 1.0, 1.2);
+      p.phase = uniform01(rng);
+      p.a1 = uniform(rng, 0.85, 1.15);  // hip amplitude scale
+      p.a2 = uniform(rng, 0.9, 1.1);    // knee amplitude scale
+      p.a3 = uniform(rng, 10, 22);      // arm swing [deg]
+      p.sign = uniform(rng, -1, 1);     // heading offset in units of 8°
+      break;
+    case MotionKind::arm_wave:
+      p.period = 1.0 / uniform(rng, 1.5, 2.5);
+      p.a1 = uniform(rng, 20, 35);  // wave amplitude [deg]
+      p.a2 = uniform(rng, 0, 20);   // arm elevation above horizontal [deg]
+      p.t0 = uniform(rng, 0, 0.15) * duration;
+      break;
+    case MotionKind::turn:
+      p.t0 = uniform(rng, 0.1, 0.25) * duration;
+      p.duration = uniform(rng, 0.5, 0.65) * duration;
+      p.sign = uniform01(rng) < 0.5 ? -1 : 1;
+      break;
+    case MotionKind::kick:
+      p.a1 = uniform(rng, 70, 95);   // hip flexion [deg]
+      p.a2 = uniform(rng, 70, 100);  // knee chamber [deg]
+      p.duration = uniform(rng, 0.45, 0.6);
+      p.t0 = uniform(rng, 0.2, 0.4) * std::max(0.0, duration - p.duration);
+      break;
+    case MotionKind::finger_flexion:
+      p.period = 1.0 / uniform(rng, 0.6, 1.0);
+      p.a1 = uniform(rng, 60, 85);
+      p.phase = uniform(rng, 0.1, 0.2);
+      break;
+    case MotionKind::grasp:
+      p.period = 1.0 / uniform(rng, 0.4, 0.7);
+      p.phase = uniform(rng, 0, 0.5);
+      p.a1 = uniform(rng, 0.85, 1.0);
+      p.a2 = uniform(rng, 0.8, 1.0);
+      break;
+    case MotionKind::wrist_rotation:
+      p.period = uniform(rng, 1.2, 2.0);
+      p.a1 = uniform(rng, 45, 70);
+      p.a2 = uniform(rng, 15, 30);
+      p.a3 = uniform(rng, 10, 20);
+      p.phase = uniform01(rng);
+      break;
+  }
+  return p;
+}
+
+/// Slow seeded wobble: per joint and axis, the mean of two sinusoids of 0.2–0.8 Hz.
+struct Jitter {
+  Eigen::Matrix<double, 6, Eigen::Dynamic> frequency, phase;  // rows: axis × 2 sinusoids
+  Eigen::Quaterniond at(int j, double t, double amplitude_deg) const {
+    Eigen::Vector3d w;
+    for (int a = 0; a < 3; ++a)
+      w(a) = 0.5 * (std::sin(2 * pi * frequency(2 * a, j) * t + phase(2 * a, j)) +
+                    std::sin(2 * pi * frequency(2 * a + 1, j) * t + phase(2 * a + 1, j)));
+    w *= amplitude_deg * pi / 180.0;
+    const double angle = w.norm();
+    return angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle)) : Eigen::Quaterniond::Identity();
+  }
+};
+
+inline Jitter draw_jitter(int joints, std::mt19937_64& rng) {
+  Jitter jit;
+  jit.frequency.resize(6, joints);
+  jit.phase.resize(6, joints);
+  for (int j = 0; j < joints; ++j)
+    for (int k = 0; k < 6; ++k) {
+      jit.frequency(k, j) = uniform(rng, 0.2, 0.8);
+      jit.phase(k, j) = uniform(rng, 0, 2 * pi);
+    }
+  return jit;
+}
+
+}  // namespace internal
+
+/// Generates `frames` frames of `kind` on `rig` (whose kind must match rig_kind(kind) and which
+/// must have the joint names of adult_body_rig() / adult_hand_rig()), reproducibly from `seed`.
+/// Frame f is at time f / fps. Throws std::invalid_argument for frames < 1, an invalid rig or
+/// options, a rig of the wrong kind or a missing joint name.
+inline Motion procedural_motion(const BodyRig& rig, MotionKind kind, int frames, std::uint64_t seed,
+                                const MotionOptions& options = {}) {
+  options.validate();
+  rig.validate();
+  if (frames < 1)
+    throw std::invalid_argument("gkc::render::procedural_motion: frames = " + std::to_string(frames) + " must be >= 1");
+  if (rig.kind != rig_kind(kind))
+    throw std::invalid_argument(std::string("gkc::render::procedural_motion: motion '") + motion_name(kind) +
+                                "' needs a " + (rig_kind(kind) == RigKind::body ? "body" : "hand") + " rig");
+  using namespace internal;
+  std::mt19937_64 rng(seed);
+  const double duration = frames / options.fps;
+  const MotionParameters params = draw_parameters(kind, duration, rng);
+  const Jitter jitter = draw_jitter(rig.size(), rng);
+
+  Motion m;
+  m.rig = rig;
+  m.kind = kind;
+  m.fps = options.fps;
+  m.seed = seed;
+  m.poses.resize(frames);
+  m.joint_positions.resize(frames);
+  const bool body = rig.kind == RigKind::body;
+  const bool walk = kind == MotionKind::walk && !options.walk_in_place;
+  const int left_ankle = walk ? rig.index("left_ankle") : -1, right_ankle = walk ? rig.index("right_ankle") : -1;
+
+  PoseWriter w(rig);
+  RigFrames fk;
+  Eigen::Vector3d root = rig.offsets.col(0);
+  for (int f = 0; f < frames; ++f) {
+    const double t = f / options.fps;
+    w.reset();
+    switch (kind) {
+      case MotionKind::walk: walk_pose(w, rig, params, t); break;
+      case MotionKind::arm_wave: arm_wave_pose(w, params, t); break;
+      case MotionKind::turn: turn_pose(w, params, t); break;
+      case MotionKind::kick: kick_pose(w, params, t); break;
+      case MotionKind::finger_flexion: finger_flexion_pose(w, rig, params, t); break;
+      case MotionKind::grasp: grasp_pose(w, rig, params, t); break;
+      case MotionKind::wrist_rotation: wrist_rotation_pose(w, params, t); break;
+    }
+    if (options.jitter_deg > 0) {
+      for (int j = 0; j < rig.size(); ++j) {
+        if (is_end_site(rig.names[j])) continue;
+        Eigen::Quaterniond q = jitter.at(j, t, options.jitter_deg);
+        if (is_hinge(rig, j)) {  // keep 1-DoF joints 1-DoF: only the flexion component
+          const Eigen::Vector3d axis = flexion_axis(rig, j);
+          q = Eigen::Quaterniond(Eigen::AngleAxisd(2 * std::atan2(q.vec().dot(axis), q.w()), axis));
+        }
+        w[j] = w[j] * q;
+      }
+    }
+    RigPose& pose = m.poses[f];
+    w.write(pose);
+    pose.root_position = root;
+    forward_kinematics(rig, pose, fk);
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+    if (body) shift.y() = -lowest_surface_height(rig, fk);  // stand on the floor y = 0
+    if (walk && f > 0) {
+      // Stance foot = the lower ankle; cancel its horizontal slip since the previous frame.
+      const int a = fk.positions(1, left_ankle) <= fk.positions(1, right_ankle) ? left_ankle : right_ankle;
+      const Eigen::Vector3d slip = fk.positions.col(a) - m.joint_positions[f - 1].col(a);
+      shift.x() -= slip.x();
+      shift.z() -= slip.z();
+    }
+    pose.root_position += shift;
+    m.joint_positions[f] = fk.positions.colwise() + shift;
+    root = pose.root_position;
+  }
+  if (walk) {  // centre the walk about the origin
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const RigPose& p : m.poses) mean += p.root_position;
+    mean /= frames;
+    mean.y() = 0;
+    for (int f = 0; f < frames; ++f) {
+      m.poses[f].root_position -= mean;
+      m.joint_positions[f].colwise() -= mean;
+    }
+  }
+  return m;
+}
+
+/// procedural_motion on the default rig of the motion's kind: adult_body_rig() or adult_hand_rig().
+inline Motion procedural_motion(MotionKind kind, int frames, std::uint64_t seed, const MotionOptions& options = {}) {
+  return procedural_motion(rig_kind(kind) == RigKind::body ? adult_body_rig() : adult_hand_rig(), kind, frames, seed,
+                           options);
+}
+
+}  // namespace render
+}  // namespace gkc
