@@ -1,0 +1,104 @@
+// Benchmarks of the GP latent variable models (issue 6): full NLL + gradient of GPLVM and GPDM,
+// the bare Cholesky + K⁻¹ reference on the same K, and one topology-aware local step.
+#include <benchmark/benchmark.h>
+
+#include <gkc/gp/local_learning.hpp>
+#include <gkc/gp/model.hpp>
+
+#include <random>
+
+namespace {
+
+constexpr Eigen::Index kDataDim = 59, kLatentDim = 3;
+
+// A gait-like model: N frames of cycles on a 3-D latent curve, D = 59 smooth features + noise.
+gkc::gp::GpModel<double> bench_model(Eigen::Index n, gkc::gp::Dynamics dynamics) {
+  std::mt19937 gen(42);
+  std::normal_distribution<double> n01;
+  gkc::gp::GpModel<double> m;
+  m.x.resize(n, kLatentDim);
+  m.y.resize(n, kDataDim);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double p = 2 * M_PI * double(i % 60) / 60.0, g = 2 * M_PI * double(i / 60) / double((n + 59) / 60);
+    m.x(i, 0) = (2 + std::cos(p)) * std::cos(g) + 0.01 * n01(gen);
+    m.x(i, 1) = (2 + std::cos(p)) * std::sin(g) + 0.01 * n01(gen);
+    m.x(i, 2) = std::sin(p) + 0.01 * n01(gen);
+    for (Eigen::Index j = 0; j < kDataDim; ++j)
+      m.y(i, j) = std::sin(0.3 * double(j) + m.x(i, 0)) * std::cos(0.2 * double(j) * m.x(i, 2)) + 0.05 * n01(gen);
+  }
+  m.y_mean = m.y.colwise().mean();
+  m.y.rowwise() -= m.y_mean;
+  m.dynamics = dynamics;
+  if (dynamics != gkc::gp::Dynamics::none) m.sequence_lengths.assign(std::size_t(n / 60), 60);
+  if (n % 60) m.sequence_lengths.push_back(n % 60);
+  if (dynamics == gkc::gp::Dynamics::none) m.sequence_lengths.clear();
+  gkc::gp::validate_model(m);
+  return m;
+}
+
+void nll_grad(benchmark::State& state, gkc::gp::Dynamics dynamics) {
+  const Eigen::Index n = state.range(0);
+  const auto m = bench_model(n, dynamics);
+  gkc::gp::ModelWorkspace<double> ws;
+  gkc::gp::ModelGradient<double> g;
+  for (auto _ : state) {
+    const double v = gkc::gp::model_objective(m, ws, &g);
+    benchmark::DoNotOptimize(v);
+    benchmark::DoNotOptimize(g.x.data());
+  }
+  state.counters["jitter"] = ws.report_y.jitter;
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
+void BM_gplvm_nll_grad(benchmark::State& state) { nll_grad(state, gkc::gp::Dynamics::none); }
+void BM_gpdm_nll_grad(benchmark::State& state) { nll_grad(state, gkc::gp::Dynamics::gpdm); }
+
+// The reference: factorise the same K and form K⁻¹ (Eigen's LLT and solve against the identity).
+void BM_cholesky_inverse_ref(benchmark::State& state) {
+  const Eigen::Index n = state.range(0);
+  const auto m = bench_model(n, gkc::gp::Dynamics::none);
+  Eigen::MatrixXd k(n, n);
+  gkc::gp::kernel_matrix(m.kernel_y, m.x, k);
+  Eigen::MatrixXd kinv(n, n);
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
+  Eigen::LLT<Eigen::MatrixXd> llt(n);
+  for (auto _ : state) {
+    llt.compute(k);
+    kinv = llt.solve(identity);
+    benchmark::DoNotOptimize(kinv.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
+// One LL-GPDM local step (eqs. 4.9-4.10) on a patch of M points of an N = 1800 model.
+void BM_local_step(benchmark::State& state) {
+  const Eigen::Index patch_size = state.range(0), n = 1800;
+  auto m = bench_model(n, gkc::gp::Dynamics::gpdm);
+  std::vector<Eigen::Triplet<double>> t;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    t.emplace_back(int(i), int((i + 1) % n), 0.5);
+    t.emplace_back(int(i), int((i + n - 1) % n), 0.5);
+  }
+  Eigen::SparseMatrix<double> w(n, n);
+  w.setFromTriplets(t.begin(), t.end());
+  m.topology = gkc::gp::make_topology_prior(std::vector<Eigen::SparseMatrix<double>>(3, w), 1.0);
+  // a patch spanning several cycles: 4 runs of M/4 consecutive frames, one per nearby cycle
+  std::vector<Eigen::Index> patch;
+  for (Eigen::Index r = 0; r < 4; ++r)
+    for (Eigen::Index k = 0; k < patch_size / 4; ++k) patch.push_back(r * 60 + 10 + k);
+  while (Eigen::Index(patch.size()) < patch_size) patch.push_back(300 + Eigen::Index(patch.size()));
+  std::sort(patch.begin(), patch.end());
+  gkc::gp::LocalWorkspace<double> ws;
+  for (auto _ : state) {
+    const double v = gkc::gp::local_step(m, patch, 1e-6, 1e-7, 0.1, ws);
+    benchmark::DoNotOptimize(v);
+  }
+  state.SetItemsProcessed(state.iterations() * patch_size);
+}
+
+}  // namespace
+
+BENCHMARK(BM_gplvm_nll_grad)->Name("gplvm/nll_grad")->Arg(600)->Arg(1800)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_cholesky_inverse_ref)->Name("gplvm/cholesky_inverse_ref")->Arg(600)->Arg(1800)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_local_step)->Name("gplvm/local_step")->Arg(120)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_gpdm_nll_grad)->Name("gpdm/nll_grad")->Arg(600)->Arg(1800)->Unit(benchmark::kMillisecond);
