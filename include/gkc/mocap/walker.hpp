@@ -29,7 +29,7 @@ struct WalkerParameters {
 };
 
 /// Parameters of synthetic subject `index` (0, 1, …) for base seed `seed`: height 1.55–1.90 m,
-/// stride_scale 0.85–1.15, cadence 100–120, arm swing 12–28°, trunk sway 2–6°, asymmetry
+/// stride_scale 0.95–1.20, cadence 100–120, arm swing 12–28°, trunk sway 2–6°, asymmetry
 /// 0–0.08, noise 0.1–0.5°. Distinct indices give distinct subjects.
 inline WalkerParameters walker_parameters(int index, std::uint64_t seed = 2015) {
   if (index < 0) throw std::invalid_argument("walker_parameters: index must be >= 0");
@@ -37,7 +37,7 @@ inline WalkerParameters walker_parameters(int index, std::uint64_t seed = 2015) 
   std::uniform_real_distribution<double> u(0.0, 1.0);
   WalkerParameters p;
   p.height_m = 1.55 + 0.35 * u(rng);
-  p.stride_scale = 0.85 + 0.30 * u(rng);
+  p.stride_scale = 0.95 + 0.25 * u(rng);
   p.cadence = 100 + 20 * u(rng);
   p.arm_swing_deg = 12 + 16 * u(rng);
   p.trunk_sway_deg = 2 + 4 * u(rng);

@@ -55,6 +55,7 @@ class TextLines {
       start = end + 1;
       if (end == text.size()) break;
     }
+    if (lines_.size() > 1 && lines_.back().empty() && !text.empty() && text.back() == '\n') lines_.pop_back();
   }
   int size() const { return static_cast<int>(lines_.size()); }
   const std::string& line(int i) const { return lines_[i]; }
