@@ -90,22 +90,22 @@ TEST_CASE("cycle detection finds the stated cycles in every staged walking trial
   MOCAP_DATA(root, "cmu");
   const std::string d = gkc::testing::data_dir().string() + "/";
   // Counts are per trial with both left and right heel strikes as starts. The cgspeed BVH files hold
-  // ~2 s (1.3–2 cycles): those with 0 contain no complete heel-strike-to-heel-strike stretch of
-  // either side that passes the symmetry test (standing or slow starts, see data README).
+  // ~2 s: 69_03 (standing until frame ~140), 86_09, 91_31 and 111_34 (slow, ~1.3–1.5 cycles kept)
+  // contain no complete heel-strike-to-heel-strike stretch of either side, so 0 is right for them.
   const std::vector<Trial> trials = {
       {"cmu/07/07-walk.asf", "cmu/07/07_01.amc", 2}, {"cmu/07/07-walk.asf", "cmu/07/07_02.amc", 3},
       {"cmu/07/07-walk.asf", "cmu/07/07_09.amc", 3}, {"cmu/07/07-walk.asf", "cmu/07/07_10.amc", 3},
       {"cmu/07/07-walk.asf", "cmu/07/07_11.amc", 3}, {"cmu/16/16.asf", "cmu/16/16_15.amc", 4},
-      {"cmu/35/35.asf", "cmu/35/35_01.amc", 2},      {"", "cmu_bvh/02/02_02.bvh", 1},
+      {"cmu/35/35.asf", "cmu/35/35_01.amc", 3},      {"", "cmu_bvh/02/02_02.bvh", 3},
       {"", "cmu_bvh/08/08_02.bvh", 2},               {"", "cmu_bvh/08/08_05.bvh", 2},
       {"", "cmu_bvh/10/10_04.bvh", 1},               {"", "cmu_bvh/12/12_01.bvh", 1},
-      {"", "cmu_bvh/26/26_01.bvh", 0},               {"", "cmu_bvh/32/32_01.bvh", 1},
+      {"", "cmu_bvh/26/26_01.bvh", 1},               {"", "cmu_bvh/32/32_01.bvh", 1},
       {"", "cmu_bvh/39/39_01.bvh", 2},               {"", "cmu_bvh/43/43_01.bvh", 1},
       {"", "cmu_bvh/45/45_01.bvh", 1},               {"", "cmu_bvh/46/46_01.bvh", 1},
-      {"", "cmu_bvh/49/49_01.bvh", 0},               {"", "cmu_bvh/56/56_01.bvh", 1},
+      {"", "cmu_bvh/49/49_01.bvh", 1},               {"", "cmu_bvh/56/56_01.bvh", 1},
       {"", "cmu_bvh/69/69_03.bvh", 0},               {"", "cmu_bvh/86/86_09.bvh", 0},
       {"", "cmu_bvh/91/91_31.bvh", 0},               {"", "cmu_bvh/104/104_02.bvh", 1},
-      {"", "cmu_bvh/111/111_34.bvh", 0},             {"", "cmu_bvh/132/132_18.bvh", 0},
+      {"", "cmu_bvh/111/111_34.bvh", 0},             {"", "cmu_bvh/132/132_18.bvh", 1},
       {"", "cmu_bvh/143/143_32.bvh", 4},
   };
   gkc::CycleDetectionOptions opt;
@@ -145,7 +145,26 @@ TEST_CASE("cycle detection finds the stated cycles in every staged walking trial
       CHECK(wrap < 3 * step + 10);
     }
   }
-  CHECK(total == 39);
+  CHECK(total == 45);
+  // Subject 35's 23 walking CSVs (30 fps): at least two cycles each, 84 in all.
+  const auto s35 = gkc::read_asf(d + "cmu/35/35.asf");
+  int csv_total = 0, csv_files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(d + "cmu/35/csv_30fps_from_cmu35WalkJog")) {
+    if (e.path().extension() != ".csv") continue;
+    INFO(e.path());
+    const auto m = gkc::read_channel_csv(e.path().string(), s35);
+    const auto g = gkc::gait_from_motion(s35, m);
+    const auto cycles = gkc::detect_gait_cycles(g, m.frame_time, opt);
+    CHECK(cycles.size() >= 2);
+    for (const auto& c : cycles) {
+      const Eigen::MatrixXd r = gkc::resample_cycle(g, c, {30, true});
+      CHECK(std::sqrt((r.col(0) - r.col(29)).tail(40).squaredNorm() / 40) < 15.0);
+    }
+    csv_total += static_cast<int>(cycles.size());
+    ++csv_files;
+  }
+  CHECK(csv_files == 23);
+  CHECK(csv_total == 84);
 }
 
 TEST_CASE("resampling is angle-aware: a joint crossing ±180° interpolates through 180°", "[mocap][cycles]") {

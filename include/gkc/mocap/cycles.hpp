@@ -63,8 +63,8 @@ inline Eigen::VectorXd moving_average(const Eigen::VectorXd& x, int half) {
 /// Walking cycles of a gait sequence (46 × frames, gait_layout()) sampled every `frame_time` s.
 /// Signal: d(t) = lfemur.rx − rfemur.rx (CMU: negative rx is hip flexion), moving-averaged.
 /// Extrema of d are found with hysteresis min_amplitude_deg / 2 (an extremum counts once d has moved
-/// that far back from it, and the first one only if d rose or fell that far before it; extrema on the
-/// first or last frame do not count) and located to
+/// that far back from it; the first and the last one need only a quarter of that on their outer
+/// side; extrema on the first or last frame do not count) and located to
 /// sub-frame precision by a parabola through the three samples around each. Minima are left heel
 /// strikes (left thigh furthest forward relative to the right), maxima right heel strikes. A cycle
 /// runs between consecutive same-side extrema whose distance is within [min_period_s,
@@ -91,21 +91,25 @@ std::vector<GaitCycle> detect_gait_cycles(const Eigen::MatrixBase<Derived>& gait
     const double den = d[i - 1] - 2 * d[i] + d[i + 1];
     return static_cast<double>(i) + (std::abs(den) > 0 ? 0.5 * (d[i - 1] - d[i + 1]) / den : 0.0);
   };
+  const double edge = 0.25 * h;  // an extremum next to either end needs only this much swing outside it
   Eigen::Index lo = 0, hi = 0;
   int dir = 0;  // +1 looking for a maximum, −1 for a minimum, 0 undecided
   for (Eigen::Index i = 1; i < n; ++i) {
     if (d[i] > d[hi]) hi = i;
     if (d[i] < d[lo]) lo = i;
     if (dir >= 0 && d[i] < d[hi] - h) {  // maximum at hi confirmed
-      if (hi > 0 && hi < n - 1 && (dir == 1 || d[hi] - d.head(hi + 1).minCoeff() > h)) ext.emplace_back(refine(hi), +1);
+      if (hi > 0 && hi < n - 1 && (dir == 1 || d[hi] - d.head(hi + 1).minCoeff() > edge)) ext.emplace_back(refine(hi), +1);
       dir = -1;
       lo = i;
     } else if (dir <= 0 && d[i] > d[lo] + h) {  // minimum at lo confirmed
-      if (lo > 0 && lo < n - 1 && (dir == -1 || d.head(lo + 1).maxCoeff() - d[lo] > h)) ext.emplace_back(refine(lo), -1);
+      if (lo > 0 && lo < n - 1 && (dir == -1 || d.head(lo + 1).maxCoeff() - d[lo] > edge)) ext.emplace_back(refine(lo), -1);
       dir = 1;
       hi = i;
     }
   }
+  // The last, unconfirmed extremum counts if d has turned back by `edge` before the end.
+  if (dir == 1 && hi < n - 1 && d[hi] - d[n - 1] > edge) ext.emplace_back(refine(hi), +1);
+  if (dir == -1 && lo < n - 1 && d[n - 1] - d[lo] > edge) ext.emplace_back(refine(lo), -1);
   const double min_len = options.min_period_s / frame_time, max_len = options.max_period_s / frame_time;
   for (std::size_t k = 0; k + 2 < ext.size(); ++k) {
     const CycleStart side = ext[k].second < 0 ? CycleStart::left : CycleStart::right;
