@@ -17,8 +17,8 @@ inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng()
 /// Uniform double in [lo, hi).
 inline double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
 
-/// Standard normal samples by the Box–Muller transform on uniform01 (portable, see above); keeps
-/// the second sample of each pair.
+/// Standard normal samples by Marsaglia's polar method on uniform01 (portable, see above; no
+/// trigonometry, one log and one sqrt per pair); keeps the second sample of each pair.
 class NormalSampler {
  public:
   double operator()(std::mt19937_64& rng) {
@@ -26,13 +26,16 @@ class NormalSampler {
       has_spare_ = false;
       return spare_;
     }
-    const double u1 = 1.0 - uniform01(rng);  // (0, 1]
-    const double u2 = uniform01(rng);
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 6.283185307179586476925286766559 * u2;
-    spare_ = r * std::sin(a);
+    double u, v, s;
+    do {
+      u = 2 * uniform01(rng) - 1;
+      v = 2 * uniform01(rng) - 1;
+      s = u * u + v * v;
+    } while (s >= 1 || s == 0);
+    const double m = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = v * m;
     has_spare_ = true;
-    return r * std::cos(a);
+    return u * m;
   }
 
  private:
