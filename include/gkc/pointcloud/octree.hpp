@@ -270,9 +270,10 @@ void octree_partition_into(const Scalar* x, const Scalar* y, const Scalar* z, Ei
   for (Eigen::Index i = 0; i < n; ++i) {
     const double tx = (double(x[i]) - o0) * scale, ty = (double(y[i]) - o1) * scale, tz = (double(z[i]) - o2) * scale;
     const bool inside = (tx >= 0) & (ty >= 0) & (tz >= 0) & (tx <= fcells) & (ty <= fcells) & (tz <= fcells);
-    const std::uint32_t cx = std::uint32_t(int(std::min(std::max(tx, 0.0), top)));
-    const std::uint32_t cy = std::uint32_t(int(std::min(std::max(ty, 0.0), top)));
-    const std::uint32_t cz = std::uint32_t(int(std::min(std::max(tz, 0.0), top)));
+    // Clamped to [0, cells − 1] before the conversion; NaN (an invalid point) maps to 0.
+    const std::uint32_t cx = std::uint32_t(int(tx > 0.0 ? std::min(tx, top) : 0.0));
+    const std::uint32_t cy = std::uint32_t(int(ty > 0.0 ? std::min(ty, top) : 0.0));
+    const std::uint32_t cz = std::uint32_t(int(tz > 0.0 ? std::min(tz, top) : 0.0));
     const std::uint32_t code = morton_spread3(cx) | (morton_spread3(cy) << 1) | (morton_spread3(cz) << 2);
     const std::uint32_t bad = std::uint32_t(!finite3(x[i], y[i], z[i]));
     const std::uint32_t outside = fixed_root & std::uint32_t(!inside);
