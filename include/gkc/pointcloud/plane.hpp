@@ -108,18 +108,29 @@ PlaneFit<Scalar> fit_floor_plane_raw(const Scalar* x, const Scalar* y, const Sca
     sample.resize(std::size_t(opt.max_samples));
     for (auto& s : sample) s = draw(std::uint32_t(n));
   }
-  auto point = [&](std::uint32_t i) { return Eigen::Vector3d(x[i], y[i], z[i]); };
-  auto count = [&](const Eigen::Vector3d& nn, double off) {
-    std::size_t c = 0;
-    for (std::uint32_t i : sample) c += std::abs(nn.dot(point(i)) + off) <= thr ? 1 : 0;
-    return c;
+  // The sample as contiguous arrays, so that scoring a hypothesis is one vectorised loop.
+  const std::size_t ns = sample.size();
+  std::vector<Scalar> sx(ns), sy(ns), sz(ns);
+  for (std::size_t j = 0; j < ns; ++j) {
+    sx[j] = x[sample[j]];
+    sy[j] = y[sample[j]];
+    sz[j] = z[sample[j]];
+  }
+  auto point = [&](std::size_t j) { return Eigen::Vector3d(sx[j], sy[j], sz[j]); };
+  const Scalar thr_s = Scalar(thr);
+  auto count_in = [thr_s](const Scalar* px, const Scalar* py, const Scalar* pz, std::size_t m, const Eigen::Vector3d& nn,
+                          double off) {
+    const Scalar a = Scalar(nn[0]), b = Scalar(nn[1]), c = Scalar(nn[2]), d = Scalar(off);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < m; ++i) k += std::abs(a * px[i] + b * py[i] + c * pz[i] + d) <= thr_s ? 1 : 0;
+    return k;
   };
   std::size_t best = 0;
   Eigen::Vector3d best_n = up;
   double best_off = 0;
-  const std::uint32_t ns = std::uint32_t(sample.size());
+  const std::uint32_t nsu = std::uint32_t(ns);
   for (int it = 0; it < opt.iterations; ++it) {
-    const Eigen::Vector3d a = point(sample[draw(ns)]), b = point(sample[draw(ns)]), c = point(sample[draw(ns)]);
+    const Eigen::Vector3d a = point(draw(nsu)), b = point(draw(nsu)), c = point(draw(nsu));
     Eigen::Vector3d nn = (b - a).cross(c - a);
     const double len = nn.norm();
     if (!(len > 1e-12)) continue;
@@ -127,7 +138,7 @@ PlaneFit<Scalar> fit_floor_plane_raw(const Scalar* x, const Scalar* y, const Sca
     if (nn.dot(up) < 0) nn = -nn;
     if (nn.dot(up) < cos_tilt) continue;
     const double off = -nn.dot(a);
-    const std::size_t k = count(nn, off);
+    const std::size_t k = count_in(sx.data(), sy.data(), sz.data(), ns, nn, off);
     if (k > best) {
       best = k;
       best_n = nn;
@@ -136,10 +147,11 @@ PlaneFit<Scalar> fit_floor_plane_raw(const Scalar* x, const Scalar* y, const Sca
   }
   if (best < 3) return fit;
   // Refine by least squares on the sample inliers, twice (the band moves with the plane).
+  std::vector<std::uint32_t> in;
   for (int r = 0; r < 2; ++r) {
-    std::vector<std::uint32_t> in;
-    for (std::uint32_t i : sample)
-      if (std::abs(best_n.dot(point(i)) + best_off) <= thr) in.push_back(i);
+    in.clear();
+    for (std::size_t j = 0; j < ns; ++j)
+      if (std::abs(best_n.dot(point(j)) + best_off) <= thr) in.push_back(sample[j]);
     Eigen::Vector3d nn;
     double off;
     if (!fit_plane_lsq(x, y, z, in, nn, off)) break;
@@ -151,8 +163,7 @@ PlaneFit<Scalar> fit_floor_plane_raw(const Scalar* x, const Scalar* y, const Sca
     best_n = nn;
     best_off = off;
   }
-  Eigen::Index inl = 0;
-  for (Eigen::Index i = 0; i < n; ++i) inl += std::abs(best_n.dot(point(std::uint32_t(i))) + best_off) <= thr ? 1 : 0;
+  const Eigen::Index inl = Eigen::Index(count_in(x, y, z, std::size_t(n), best_n, best_off));
   fit.plane.normal = best_n.cast<Scalar>();
   fit.plane.offset = Scalar(best_off);
   fit.inliers = inl;
