@@ -86,11 +86,12 @@ template <class Scalar>
 PinholeIntrinsics<Scalar> kinect_v2_intrinsics() {
   return {Scalar(365.5), Scalar(365.5), Scalar(255.5), Scalar(211.5), Scalar(0.001), 512, 424};
 }
-/// A 176 × 144 time-of-flight camera as in SMMC-10 (SwissRanger SR4000, 43.6° horizontal field
-/// of view ⇒ f ≈ 220 px), principal point at the centre, depth in millimetres.
+/// A 176 × 144 time-of-flight camera as in SMMC-10 (SwissRanger, ≈ 43.5° horizontal field of
+/// view, f = 223 px as gkc::render::smmc10_tof_intrinsics), principal point at the centre, depth
+/// in millimetres.
 template <class Scalar>
 PinholeIntrinsics<Scalar> sr4000_intrinsics() {
-  return {Scalar(220), Scalar(220), Scalar(87.5), Scalar(71.5), Scalar(0.001), 176, 144};
+  return {Scalar(223), Scalar(223), Scalar(87.5), Scalar(71.5), Scalar(0.001), 176, 144};
 }
 
 /// The 3-D point (camera frame, metres) seen at pixel (u, v) with metric depth z.
