@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
+#include <gkc/io/mocap.hpp>
 #include <gkc/manifold/gait_ordering.hpp>
+#include <gkc/mocap/cycles.hpp>
+#include <gkc/mocap/gait.hpp>
 
 #include <algorithm>
 #include <limits>
@@ -7,6 +10,7 @@
 #include <random>
 
 #include "manifold/generators.hpp"
+#include "testing/data.hpp"
 
 namespace {
 
@@ -170,4 +174,64 @@ TEST_CASE("gait ordering rejects bad dissimilarity matrices", "[manifold][gait][
   CHECK_THROWS_WITH(gkc::shortest_closed_tour(euclidean_instance(19, 2), o), Catch::Contains("limited to 18"));
   o.max_exact = 30;
   CHECK_THROWS_WITH(gkc::shortest_closed_tour(d, o), Catch::Contains("max_exact"));
+}
+
+TEST_CASE("reorder_gaits places training gait order[k] at gait index k in every layer", "[manifold][gait]") {
+  // 2 layers × 3 gaits × 2 poses, 1-D: value = 100·layer + 10·gait + pose.
+  Eigen::MatrixXd y(12, 1);
+  for (int s = 0; s < 2; ++s)
+    for (int g = 0; g < 3; ++g)
+      for (int p = 0; p < 2; ++p) y((s * 3 + g) * 2 + p, 0) = 100 * s + 10 * g + p;
+  const Eigen::MatrixXd r = gkc::reorder_gaits(y, {2, 0, 1}, 2);
+  Eigen::VectorXd want(12);
+  want << 20, 21, 0, 1, 10, 11, 120, 121, 100, 101, 110, 111;
+  CHECK(r.col(0) == want);
+  CHECK_THROWS_WITH(gkc::reorder_gaits(y, {2, 0, 0}, 2), Catch::Contains("order[2]"));
+  CHECK_THROWS_WITH(gkc::reorder_gaits(y, {0, 1, 2}, 5), Catch::Contains("multiple of G·P"));
+}
+
+TEST_CASE("real CMU walks: the gait order keeps each subject's cycles together", "[manifold][gait][data]") {
+  GKC_REQUIRE_DATA_FILE(path, "cmu/35/35.asf");
+  const std::filesystem::path root = gkc::testing::data_dir() / "cmu";
+  // Cycles of 30 poses (§3.4.1) from three subjects: 35 (CSV, 30 fps), 07 and 16 (AMC, 120 fps).
+  std::vector<Eigen::MatrixXd> cycles;
+  std::vector<int> subject;
+  auto add = [&](const gkc::MocapSkeleton& s, const gkc::MocapMotion& m, int who) {
+    for (const Eigen::MatrixXd& c : gkc::extract_gait_cycles(gkc::gait_from_motion(s, m), m.frame_time)) {
+      cycles.push_back(c);
+      subject.push_back(who);
+    }
+  };
+  const gkc::MocapSkeleton s35 = gkc::read_asf(path.string());
+  for (const char* t : {"01", "02", "03"})
+    add(s35, gkc::read_channel_csv((root / "35/csv_30fps_from_cmu35WalkJog" / (std::string("35_") + t + "_every4th_frame.csv")).string(), s35), 35);
+  const gkc::MocapSkeleton s07 = gkc::read_asf((root / "07/07-walk.asf").string());
+  for (const char* t : {"01", "02", "09"}) add(s07, gkc::read_amc((root / "07" / (std::string("07_") + t + ".amc")).string(), s07), 7);
+  const gkc::MocapSkeleton s16 = gkc::read_asf((root / "16/16.asf").string());
+  add(s16, gkc::read_amc((root / "16/16_15.amc").string(), s16), 16);
+  const Eigen::Index g = static_cast<Eigen::Index>(cycles.size()), p = cycles.front().cols();
+  REQUIRE(g >= 8);
+  REQUIRE(g <= 16);
+  // Joint angles only (gait rows 6…45): root translation and heading differ between trials.
+  Eigen::MatrixXd y(g * p, 40);
+  for (Eigen::Index k = 0; k < g; ++k) y.middleRows(k * p, p) = cycles[static_cast<std::size_t>(k)].bottomRows(40).transpose();
+  const Eigen::MatrixXd d = gkc::gait_dissimilarity(y, p);
+
+  // Each subject's cycles occupy one contiguous run of the order (cyclically for the tour).
+  auto runs = [&](const std::vector<Eigen::Index>& order, bool closed) {
+    int changes = 0;
+    for (std::size_t k = 0; k + 1 < order.size(); ++k) changes += subject[static_cast<std::size_t>(order[k])] != subject[static_cast<std::size_t>(order[k + 1])];
+    if (closed) changes += subject[static_cast<std::size_t>(order.back())] != subject[static_cast<std::size_t>(order.front())];
+    return changes;
+  };
+  gkc::GaitOrderOptions heuristic;
+  heuristic.method = gkc::OrderingMethod::heuristic;
+  for (const auto topology : {gkc::GaitTopology::closed, gkc::GaitTopology::open}) {
+    const bool closed = topology == gkc::GaitTopology::closed;
+    const gkc::GaitOrder exact = gkc::order_gaits(d, topology);
+    INFO((closed ? "tour" : "path"));
+    CHECK(exact.exact);
+    CHECK(runs(exact.order, closed) == (closed ? 3 : 2));  // three subjects: 3 boundaries on a loop, 2 on a line
+    CHECK(gkc::order_gaits(d, topology, heuristic).length <= 1.01 * exact.length);
+  }
 }

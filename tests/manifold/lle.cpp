@@ -127,6 +127,11 @@ TEST_CASE("lle_energy equals the quadratic form of the cost matrix (I-W)^T(I-W)"
   CHECK(std::abs(gkc::lle_energy(x, w) - (x.transpose() * m * x).trace()) < 1e-10 * gkc::lle_energy(x, w));
   CHECK((m * Eigen::VectorXd::Ones(60)).norm() < 1e-12);  // rows of W sum to one
   CHECK((Eigen::MatrixXd(m) - Eigen::MatrixXd(m).transpose()).norm() == 0.0);
+  // The sparse W reproduces the reconstructions Σ_j w_ij x_j.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> wm = gkc::lle_weight_matrix(w);
+  CHECK(wm.nonZeros() == 60 * 7);
+  CHECK((Eigen::VectorXd(wm * Eigen::VectorXd::Ones(60)).array() - 1.0).abs().maxCoeff() < 1e-12);
+  CHECK(((x - wm * x).squaredNorm() - gkc::lle_energy(x, w)) < 1e-12 * gkc::lle_energy(x, w));
   // Patch over all points equals the full energy.
   const gkc::CentreIndices all = gkc::CentreIndices::LinSpaced(60, 0, 59);
   CHECK(gkc::lle_energy_patch(x, w, all) == Approx(gkc::lle_energy(x, w)).epsilon(1e-12));

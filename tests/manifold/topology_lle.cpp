@@ -140,6 +140,14 @@ TEMPLATE_TEST_CASE("topology_lle_energy gradient matches double central differen
   CHECK(gkc::testing::relative_error(Eigen::Map<const Mat<TestType>>(jp.data(), jp.size(), 1).template cast<double>(),
                                      gkc::testing::central_difference_gradient(fp, xv)) < gkc::testing::Tolerance<TestType>::gradient);
   CHECK(static_cast<double>(ep) < static_cast<double>(e));
+
+  // The sparse per-dimension matrices W_τ give the same energy: Σ_τ ‖(I − W_τ) X(:, τ)‖².
+  const auto wm = gkc::topology_lle_weight_matrices(w);
+  REQUIRE(wm.size() == 3);
+  double e_sparse = 0;
+  for (Eigen::Index tau = 0; tau < 3; ++tau)
+    e_sparse += (xd.col(tau) - wm[static_cast<std::size_t>(tau)].template cast<double>() * xd.col(tau)).squaredNorm();
+  CHECK(static_cast<double>(e) == Approx(e_sparse).epsilon(gkc::testing::Tolerance<TestType>::fast_vs_naive));
 }
 
 TEST_CASE("topology LLE rejects bad input", "[manifold][topology_lle][errors]") {

@@ -322,4 +322,37 @@ Eigen::MatrixXd gait_dissimilarity(const Eigen::MatrixBase<Derived>& data, Eigen
   return out;
 }
 
+/// Applies a gait order to motion data laid out like a prior structure's index grid: `data` is
+/// (S·G·P) × D, layer-major then gait-major (rows (s·G + g)·P + p, as PriorStructure), and the
+/// result's gait block k of every layer s holds the input's gait order[k] of that layer. Use it
+/// to place training gaits on the torus / cylinder after order_gaits().
+/// @param order a permutation of 0…G−1.
+template <class Derived>
+Eigen::Matrix<typename Derived::Scalar, Eigen::Dynamic, Eigen::Dynamic> reorder_gaits(const Eigen::MatrixBase<Derived>& data,
+                                                                                       const std::vector<Eigen::Index>& order,
+                                                                                       Eigen::Index poses) {
+  const Eigen::Index g = static_cast<Eigen::Index>(order.size());
+  std::vector<char> seen(order.size(), 0);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const Eigen::Index v = order[k];
+    if (v < 0 || v >= g || seen[static_cast<std::size_t>(v)]) {
+      std::ostringstream os;
+      os << "reorder_gaits: order[" << k << "] = " << v << " breaks the permutation of 0…" << g - 1;
+      throw std::invalid_argument(os.str());
+    }
+    seen[static_cast<std::size_t>(v)] = 1;
+  }
+  if (poses < 1 || g < 1 || data.rows() % (g * poses) != 0 || data.rows() == 0) {
+    std::ostringstream os;
+    os << "reorder_gaits: " << data.rows() << " rows are not a positive multiple of G·P = " << g << "·" << poses;
+    throw std::invalid_argument(os.str());
+  }
+  Eigen::Matrix<typename Derived::Scalar, Eigen::Dynamic, Eigen::Dynamic> out(data.rows(), data.cols());
+  const Eigen::Index layers = data.rows() / (g * poses);
+  for (Eigen::Index s = 0; s < layers; ++s)
+    for (Eigen::Index k = 0; k < g; ++k)
+      out.middleRows((s * g + k) * poses, poses) = data.middleRows((s * g + order[static_cast<std::size_t>(k)]) * poses, poses);
+  return out;
+}
+
 }  // namespace gkc

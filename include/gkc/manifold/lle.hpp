@@ -229,22 +229,38 @@ typename Derived::Scalar lle_energy_patch(const Eigen::MatrixBase<Derived>& x, c
       x, weights.neighbours, [&w](Eigen::Index, Eigen::Index a, Eigen::Index i) { return w(a, i); }, &centres, J_energy_X);
 }
 
+/// The weights as a sparse N × N matrix W (row-major; row i holds w_ij at the columns j ∈ η_i,
+/// zero diagonal, rows summing to one), e.g. for GP code that stores the prior as I − W.
+template <class Scalar>
+Eigen::SparseMatrix<Scalar, Eigen::RowMajor> lle_weight_matrix(const NeighbourMatrix& neighbours,
+                                                               const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& weights) {
+  const Eigen::Index n = neighbours.cols(), k = neighbours.rows();
+  internal::manifold::check_neighbours(neighbours, n, "lle_weight_matrix");
+  if (weights.rows() != k || weights.cols() != n)
+    throw std::invalid_argument("lle_weight_matrix: weights must be K × N like the neighbour matrix");
+  Eigen::SparseMatrix<Scalar, Eigen::RowMajor> w(n, n);
+  w.reserve(Eigen::VectorXi::Constant(n, static_cast<int>(k)));
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index a = 0; a < k; ++a) w.insert(i, neighbours(a, i)) = weights(a, i);
+  w.makeCompressed();
+  return w;
+}
+
+/// lle_weight_matrix() of plain LLE weights.
+template <class Scalar>
+Eigen::SparseMatrix<Scalar, Eigen::RowMajor> lle_weight_matrix(const LleWeights<Scalar>& weights) {
+  return lle_weight_matrix(weights.neighbours, weights.weights);
+}
+
 /// The LLE cost matrix \f$M = (I - W)^T (I - W)\f$ (N × N, sparse, symmetric PSD) with
 /// E(X) = Σ_τ X(:,τ)ᵀ M X(:,τ). Rows of W sum to one, so M·1 = 0.
 template <class Scalar>
 Eigen::SparseMatrix<double> lle_cost_matrix(const LleWeights<Scalar>& weights) {
-  const Eigen::Index n = weights.size(), k = weights.neighbour_count();
-  internal::manifold::check_neighbours(weights.neighbours, n, "lle_cost_matrix");
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(static_cast<std::size_t>(n * (k + 1)));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    triplets.emplace_back(static_cast<int>(i), static_cast<int>(i), 1.0);
-    for (Eigen::Index a = 0; a < k; ++a)
-      triplets.emplace_back(static_cast<int>(i), static_cast<int>(weights.neighbours(a, i)),
-                            -static_cast<double>(weights.weights(a, i)));
-  }
-  Eigen::SparseMatrix<double> i_minus_w(n, n);
-  i_minus_w.setFromTriplets(triplets.begin(), triplets.end());
+  const Eigen::Index n = weights.size();
+  Eigen::SparseMatrix<double> identity(n, n);
+  identity.setIdentity();
+  const Eigen::SparseMatrix<double> i_minus_w =
+      identity - Eigen::SparseMatrix<double>(lle_weight_matrix(weights).template cast<double>());
   Eigen::SparseMatrix<double> m = Eigen::SparseMatrix<double>(i_minus_w.transpose()) * i_minus_w;
   m.prune(0.0);
   return m;

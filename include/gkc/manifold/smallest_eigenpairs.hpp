@@ -32,11 +32,12 @@ enum class EigenMethod {
 /// Options of smallest_eigenpairs().
 struct SmallestEigenOptions {
   EigenMethod method = EigenMethod::automatic;  ///< default automatic
-  /// Crossover for `automatic` (default 300): measured with bench_lle's lle/eigen_dense and
-  /// lle/eigen_sparse cases on LLE matrices of 2-D manifolds (K = 10), the sparse solver is
-  /// already 2–3× faster at N = 400 and the gap grows as N³ / N^1.5; below ~200 the dense solver
-  /// wins on setup cost.
-  Eigen::Index dense_max_size = 300;
+  /// Crossover for `automatic` (default 100). Measured with bench_lle's lle/eigen_dense and
+  /// lle/eigen_sparse cases (4 smallest pairs of LLE matrices of 59-D gait-like data, K = 10; CPU
+  /// time, one core): N = 100: dense 0.43 ms, sparse 0.39 ms; N = 200: 3.5 vs 1.1 ms; N = 400:
+  /// 22.7 vs 6.4 ms. Dense grows as N³, sparse roughly as nnz(L) ~ N^1.5, so above ~100 points
+  /// the sparse solver wins; dense remains the reference (exact to rounding, no iteration).
+  Eigen::Index dense_max_size = 100;
   /// Convergence test (default 1e-10): every wanted pair has ‖Mv − λv‖ ≤ tolerance·‖M‖₁.
   double tolerance = 1e-10;
   int max_iterations = 300;          ///< sparse iterations before giving up (default 300)
@@ -146,9 +147,9 @@ inline SmallestEigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>&
   }
 
   out.method = EigenMethod::sparse;
-  Eigen::SparseMatrix<double> a = m;
-  const double sigma = options.shift * norm;
-  for (Eigen::Index i = 0; i < n; ++i) a.coeffRef(i, i) += sigma;
+  Eigen::SparseMatrix<double> identity(n, n);
+  identity.setIdentity();
+  const Eigen::SparseMatrix<double> a = m + (options.shift * norm) * identity;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(a);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 0).all())
     throw std::invalid_argument("smallest_eigenpairs: M + sigma*I has a non-positive pivot; M is not positive semi-definite");

@@ -158,4 +158,14 @@ typename Derived::Scalar topology_lle_energy_patch(const Eigen::MatrixBase<Deriv
   return internal::manifold::topology_energy(x, weights, &centres, J_energy_X);
 }
 
+/// The per-dimension weights as sparse N × N matrices W_τ (see lle_weight_matrix()), one per
+/// latent dimension: the form gkc::gp's topology prior stores as I − W_τ.
+template <class Scalar>
+std::vector<Eigen::SparseMatrix<Scalar, Eigen::RowMajor>> topology_lle_weight_matrices(const TopologyLleWeights<Scalar>& weights) {
+  std::vector<Eigen::SparseMatrix<Scalar, Eigen::RowMajor>> out;
+  out.reserve(weights.weights.size());
+  for (const auto& wt : weights.weights) out.push_back(lle_weight_matrix(weights.neighbours, wt));
+  return out;
+}
+
 }  // namespace gkc
