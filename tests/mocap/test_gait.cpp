@@ -261,7 +261,7 @@ TEST_CASE("stick-figure strip: front and side rows, figures drawn, PNG written",
   CHECK_THROWS_AS(gkc::render_stick_strip(w.skeleton, w.motion.channels, {1000}), std::invalid_argument);
   if (gkc::have_png()) {
     const auto path = std::filesystem::temp_directory_path() / "gkc_test_stick.png";
-    gkc::write_png(path.string(), img);
+    gkc::write_rgb_png(path.string(), img);
     std::ifstream in(path, std::ios::binary);
     char sig[8];
     in.read(sig, 8);

@@ -24,7 +24,7 @@ inline void write_positions_csv(std::ostream& out, const std::vector<std::string
   out << "frame,time_s";
   for (const auto& n : names) out << ',' << n << ".x_mm," << n << ".y_mm," << n << ".z_mm";
   out << '\n';
-  char buf[32];
+  char buf[64];
   for (Eigen::Index f = 0; f < positions.cols(); ++f) {
     std::snprintf(buf, sizeof buf, "%ld,%.9g", static_cast<long>(f + 1), static_cast<double>(f) * frame_time);
     out << buf;

@@ -125,12 +125,14 @@ MocapMotion motion_from_gait(const MocapSkeleton& s, const Eigen::MatrixBase<Der
 /// Options for converting ASF/AMC to BVH.
 struct BvhConversionOptions {
   std::array<int, 3> rotation_order = {2, 0, 1};  ///< channel axes (0 = x …); default ZXY, BVH's usual order
+  bool channels_for_fixed_joints = true;          ///< give joints without dofs three (zero) rotation channels, default
+                                                  ///< on: some BVH viewers reject `CHANNELS 0`
 };
 
 /// ASF skeleton + AMC motion → BVH skeleton + motion with identical joint positions: the same
 /// joints and offsets, identity axes, and for every joint with rotations three rotation channels
 /// holding the Euler angles of its local rotation C·M·Cᵀ (continuous across frames). Joints
-/// without dofs get no channels. Positions agree to rounding (≈ 1e-12 relative).
+/// without dofs get zero rotation channels (or none, see channels_for_fixed_joints). Positions agree to rounding (≈ 1e-12 relative).
 inline std::pair<MocapSkeleton, MocapMotion> bvh_from_asf(const MocapSkeleton& asf, const MocapMotion& motion,
                                                           const BvhConversionOptions& options = {}) {
   asf.validate();
@@ -163,7 +165,7 @@ inline std::pair<MocapSkeleton, MocapMotion> bvh_from_asf(const MocapSkeleton& a
         ch.push_back(static_cast<Channel>(a));
         trans_out[3 * j + a] = row++;
       }
-    if (any_rot) {
+    if (any_rot || options.channels_for_fixed_joints) {
       rot_out[j] = row;
       for (int a : options.rotation_order) ch.push_back(static_cast<Channel>(3 + a));
       row += 3;

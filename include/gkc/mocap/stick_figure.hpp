@@ -119,9 +119,9 @@ inline constexpr bool have_png() {
 
 /// Writes an RGB8 image as PNG. Throws std::runtime_error if the file cannot be written or gkc
 /// was built without libpng (link gkc::io).
-inline void write_png(const std::string& path, const RgbImage& img) {
+inline void write_rgb_png(const std::string& path, const RgbImage& img) {
   if (img.width <= 0 || img.height <= 0 || img.pixels.size() != static_cast<std::size_t>(img.width) * img.height * 3)
-    throw std::invalid_argument("write_png: image size and pixel buffer disagree");
+    throw std::invalid_argument("write_rgb_png: image size and pixel buffer disagree");
 #ifdef GKC_HAVE_PNG
   std::FILE* fp = std::fopen(path.c_str(), "wb");
   if (!fp) throw std::runtime_error(path + ": cannot open for writing");
@@ -143,14 +143,14 @@ inline void write_png(const std::string& path, const RgbImage& img) {
   if (std::fclose(fp) != 0) throw std::runtime_error(path + ": write failed");
 #else
   (void)path;
-  throw std::runtime_error("write_png: gkc was built without libpng (GKC_HAVE_PNG); link gkc::io");
+  throw std::runtime_error("write_rgb_png: gkc was built without libpng (GKC_HAVE_PNG); link gkc::io");
 #endif
 }
 
-/// render_stick_strip then write_png.
+/// render_stick_strip then write_rgb_png.
 inline void write_stick_strip_png(const std::string& path, const MocapSkeleton& skeleton, const Eigen::MatrixXd& channels,
                                   const std::vector<int>& frames, const StickFigureOptions& options = {}) {
-  write_png(path, render_stick_strip(skeleton, channels, frames, options));
+  write_rgb_png(path, render_stick_strip(skeleton, channels, frames, options));
 }
 
 }  // namespace gkc

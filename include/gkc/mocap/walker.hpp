@@ -197,8 +197,9 @@ inline WalkerSubject make_walker(const WalkerParameters& params, const WalkerOpt
     // Stance foot: left during the first half of its cycle, right during the first half of its own.
     const double ph = static_cast<double>(f) / per_cycle;
     const int stance = ph - std::floor(ph) < 0.5 ? 0 : 1;
-    if (f > 0) z -= stance == prev_stance ? foot_z[stance] - prev_foot_z : g(2, f - 1) - (f > 1 ? g(2, f - 2) : 0.0) + 0.0;
-    if (f > 0 && stance != prev_stance) z += 2.0 * (g(2, f - 1) - (f > 1 ? g(2, f - 2) : 0.0));
+    // Same stance foot as the previous frame: the root advances by what the foot moved back.
+    // At a stance switch the previous frame's advance is repeated (no foot is planted for both).
+    if (f > 0) z += stance == prev_stance ? prev_foot_z - foot_z[stance] : g(2, f - 1) - (f > 1 ? g(2, f - 2) : 0.0);
     const double lowest = std::min(low[0], low[1]);
     g(0, f) = 0;
     g(1, f) = -lowest;
