@@ -219,6 +219,22 @@ TEST_CASE("ASF/AMC -> BVH (written and read back) -> positions equal the direct 
   }
 }
 
+TEST_CASE("BVH from ASF maps back onto the same gait vector and skeleton (world_aligned convention)", "[mocap][bvh][data]") {
+  MOCAP_DATA(asf, "cmu/35/35.asf");
+  MOCAP_DATA(amc, "cmu/35/35_01.amc");
+  const auto s = gkc::read_asf(asf.string());
+  const auto m = gkc::read_amc(amc.string(), s);
+  const auto [bs, bm] = gkc::bvh_from_asf(s, m);
+  CHECK(gkc::map_bvh_to_cmu(bs).convention == gkc::BvhRestConvention::world_aligned);
+  // 35_01's clavicles are 0 (±1e-14), so nothing outside the gait vector moves the gait joints.
+  CHECK((gkc::gait_from_bvh(bs, bm) - gkc::gait_from_motion(s, m)).cwiseAbs().maxCoeff() < 1e-8);
+  const gkc::MocapSkeleton back = gkc::cmu_skeleton_from_bvh(bs);
+  for (int j = 1; j < s.size(); ++j) {
+    INFO(s.names[j]);
+    CHECK((back.end_offsets[back.find(s.names[j])] - s.end_offsets[j]).norm() < 1e-12);
+  }
+}
+
 TEST_CASE("BVH write -> read round trip is exact", "[mocap][bvh][data]") {
   MOCAP_DATA(b16, "cmu/16/16_15.bvh");
   const gkc::BvhData a = gkc::read_bvh(b16.string());
