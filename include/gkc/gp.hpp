@@ -10,4 +10,5 @@
 #include "gp/local_learning.hpp"
 #include "gp/model.hpp"
 #include "gp/predict.hpp"
+#include "gp/serialize.hpp"
 #include "gp/topology_prior.hpp"

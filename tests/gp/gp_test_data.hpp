@@ -39,6 +39,13 @@ inline Eigen::MatrixXd noise_matrix(Eigen::Index r, Eigen::Index c, double scale
   return m;
 }
 
+/// A mostly linear view of the latent circle: Y = Z A + 0.1 · curve_data (a non-linear part
+/// that PCA cannot undo), 40 × 8 for the recovery tests.
+inline Eigen::MatrixXd circle_view(Eigen::MatrixXd* latent) {
+  const Eigen::MatrixXd nonlinear = curve_data(40, 8, 0.02, 5, latent);
+  return *latent * noise_matrix(2, 8, 1.0, 21) + 0.1 * nonlinear;
+}
+
 /// Sparse per-dimension weight matrices of a ring: each point reconstructed from its two ring
 /// neighbours (w = ½, ½), the same for every dimension.
 inline std::vector<Eigen::SparseMatrix<double>> ring_weights(Eigen::Index n, Eigen::Index d) {

@@ -1,0 +1,118 @@
+#include <catch2/catch.hpp>
+#include <Eigen/SVD>
+#include <gkc/gp/learn.hpp>
+
+#include "gp_test_data.hpp"
+
+namespace {
+
+// Procrustes (rotation/reflection, scale, translation) residual of fitting x to z, relative to
+// z's spread: ‖z_c − s x_c R‖² / ‖z_c‖².
+double procrustes_error(const Eigen::MatrixXd& x, const Eigen::MatrixXd& z) {
+  const Eigen::MatrixXd xc = x.rowwise() - x.colwise().mean(), zc = z.rowwise() - z.colwise().mean();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(xc.transpose() * zc, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::MatrixXd r = svd.matrixU() * svd.matrixV().transpose();
+  const double s = svd.singularValues().sum() / xc.squaredNorm();
+  return (zc - s * xc * r).squaredNorm() / zc.squaredNorm();
+}
+
+// Roughness of a trajectory: Σ‖x_{t+1} − 2x_t + x_{t−1}‖² / Σ‖x_{t+1} − x_t‖² (scale invariant).
+double roughness(const Eigen::MatrixXd& x) {
+  const Eigen::Index n = x.rows();
+  const Eigen::MatrixXd d1 = x.bottomRows(n - 1) - x.topRows(n - 1);
+  const Eigen::MatrixXd d2 = d1.bottomRows(n - 2) - d1.topRows(n - 2);
+  return d2.squaredNorm() / d1.squaredNorm();
+}
+
+}  // namespace
+
+TEST_CASE("GPLVM learned with L-BFGS recovers a known 2-D latent circle from a perturbed start", "[gp][learn]") {
+  Eigen::MatrixXd z;
+  const Eigen::MatrixXd y = gp_test::circle_view(&z);
+  gkc::gp::ModelOptions o;
+  o.latent_dim = 2;
+  auto m = gkc::gp::make_model<double>(y, o);
+  const double pca_error = procrustes_error(m.x, z);
+  m.x += gp_test::noise_matrix(40, 2, 0.2, 6);
+  const double start_error = procrustes_error(m.x, z);
+  gkc::gp::LearnOptions lo;
+  lo.lbfgs.max_iterations = 1000;
+  const auto r = gkc::gp::learn(m, lo);
+  INFO("status " << gkc::optim::to_string(r.optimizer.status) << " " << r.optimizer.message << " PCA error " << pca_error
+                 << " start error " << start_error << " final " << procrustes_error(m.x, z));
+  CHECK(r.optimizer.ok());
+  CHECK(r.cholesky_y.ok);
+  // stated accuracy: Procrustes residual below 3% of the circle's spread, from 16.6% at the
+  // perturbed start; linear PCA alone leaves 8.7% (the data have a non-linear part)
+  CHECK(start_error > 0.15);
+  CHECK(pca_error > 0.08);
+  CHECK(procrustes_error(m.x, z) < 0.03);
+}
+
+TEST_CASE("GPDM on a cyclic sequence gives a smoother latent trajectory than GPLVM", "[gp][learn]") {
+  // three noisy cycles of one motion, one sequence
+  Eigen::MatrixXd z;
+  const Eigen::MatrixXd y = gp_test::curve_data(60, 8, 0.15, 9, &z, 20.0);
+  gkc::gp::ModelOptions o;
+  o.latent_dim = 2;
+  auto gplvm = gkc::gp::make_model<double>(y, o);
+  gplvm.x += gp_test::noise_matrix(60, 2, 0.05, 10);
+  o.dynamics = gkc::gp::Dynamics::balanced;
+  auto gpdm = gkc::gp::make_model<double>(y, o);
+  gpdm.x = gplvm.x;
+  gkc::gp::LearnOptions lo;
+  lo.lbfgs.max_iterations = 200;
+  const auto r1 = gkc::gp::learn(gplvm, lo);
+  const auto r2 = gkc::gp::learn(gpdm, lo);
+  CHECK(r1.optimizer.ok());
+  CHECK(r2.optimizer.ok());
+  const double rough_gplvm = roughness(gplvm.x), rough_gpdm = roughness(gpdm.x);
+  INFO("roughness GPLVM " << rough_gplvm << " B-GPDM " << rough_gpdm);
+  // stated measure: second-difference / first-difference energy at least 30% lower
+  CHECK(rough_gpdm < 0.7 * rough_gplvm);
+}
+
+TEST_CASE("SCG and L-BFGS reach comparable GPLVM optima", "[gp][learn]") {
+  Eigen::MatrixXd z;
+  const Eigen::MatrixXd y = gp_test::circle_view(&z);
+  gkc::gp::ModelOptions o;
+  o.latent_dim = 2;
+  auto a = gkc::gp::make_model<double>(y, o);
+  auto b = a;
+  gkc::gp::ModelObjective<decltype(a)> f0(a);
+  Eigen::VectorXd g;
+  const double start = f0(gkc::gp::pack_parameters(a), g);
+  gkc::gp::LearnOptions lo;
+  lo.lbfgs.max_iterations = 1000;
+  lo.scg.max_iterations = 2000;
+  const auto ra = gkc::gp::learn(a, lo);
+  lo.optimizer = gkc::gp::Optimizer::scg;
+  const auto rb = gkc::gp::learn(b, lo);
+  INFO("start " << start << " lbfgs " << ra.optimizer.value << " scg " << rb.optimizer.value);
+  CHECK(ra.optimizer.value < start - 100);
+  CHECK(rb.optimizer.value < start - 100);
+  CHECK(rb.optimizer.value == Approx(ra.optimizer.value).epsilon(5e-3));
+  CHECK(procrustes_error(b.x, z) < 0.03);
+}
+
+TEST_CASE("BC-GPLVM and LL-GPDM learn without numerical failure", "[gp][learn]") {
+  const Eigen::MatrixXd y = gp_test::curve_data(30, 6, 0.05, 3);
+  gkc::gp::ModelOptions o;
+  o.latent_dim = 2;
+  o.back_constraint_inverse_width = 0.1;
+  auto bc = gkc::gp::make_model<double>(y, o);
+  gkc::gp::LearnOptions lo;
+  lo.lbfgs.max_iterations = 100;
+  const auto r = gkc::gp::learn(bc, lo);
+  CHECK(r.optimizer.ok());
+  CHECK((bc.x - bc.back_kernel * bc.back_weights).norm() < 1e-10 * bc.x.norm());
+
+  auto ll = gkc::gp::make_ll_gpdm<double>(y, gkc::gp::make_topology_prior(gp_test::ring_weights(30, 3), 0.1));
+  const auto r2 = gkc::gp::learn(ll, lo);
+  CHECK(r2.optimizer.ok());
+  // the ring prior keeps each point near the midpoint of its ring neighbours
+  double e = 0;
+  for (Eigen::Index i = 0; i < 30; ++i) e += (ll.x.row(i) - 0.5 * ll.x.row((i + 1) % 30) - 0.5 * ll.x.row((i + 29) % 30)).squaredNorm();
+  const double spread = (ll.x.rowwise() - ll.x.colwise().mean()).squaredNorm();
+  CHECK(e < 0.05 * spread);
+}

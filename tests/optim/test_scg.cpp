@@ -1,0 +1,75 @@
+#include <catch2/catch.hpp>
+#include <gkc/optim/scg.hpp>
+
+#include <Eigen/Dense>
+
+namespace {
+
+template <class Scalar>
+struct Rosenbrock {
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  Scalar operator()(const Vector& x, Vector& g) const {
+    Scalar f = 0;
+    g.setZero(x.size());
+    for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
+      const Scalar a = x[i + 1] - x[i] * x[i], b = Scalar(1) - x[i];
+      f += Scalar(100) * a * a + b * b;
+      g[i] += Scalar(-400) * a * x[i] - Scalar(2) * b;
+      g[i + 1] += Scalar(200) * a;
+    }
+    return f;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("minimize_scg solves a quadratic to high accuracy", "[optim][scg]") {
+  Eigen::MatrixXd a(4, 4);
+  a << 4, 1, 0, 0, 1, 3, 1, 0, 0, 1, 2, 0.5, 0, 0, 0.5, 1;
+  const Eigen::Vector4d b(1, -2, 0.5, 3);
+  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    g = a * x - b;
+    return 0.5 * x.dot(a * x) - b.dot(x);
+  };
+  gkc::optim::ScgOptions o;
+  o.max_iterations = 200;
+  o.x_tolerance = 1e-12;
+  o.f_tolerance = 1e-14;
+  const auto r = gkc::optim::minimize_scg(f, Eigen::VectorXd(Eigen::VectorXd::Zero(4)), o);
+  CHECK(r.status == gkc::optim::Status::converged);
+  CHECK((r.x - a.ldlt().solve(b)).norm() < 1e-6);
+}
+
+TEMPLATE_TEST_CASE("minimize_scg converges on Rosenbrock", "[optim][scg]", float, double) {
+  gkc::optim::ScgOptions o;
+  o.max_iterations = 5000;
+  o.x_tolerance = 1e-10;
+  o.f_tolerance = 1e-14;
+  using V = Eigen::Matrix<TestType, Eigen::Dynamic, 1>;
+  const V x0 = V::Constant(4, TestType(-1.2));
+  const auto r = gkc::optim::minimize_scg(Rosenbrock<TestType>{}, x0, o);
+  INFO(gkc::optim::to_string(r.status) << " after " << r.iterations << " value " << r.value);
+  CHECK((r.x.array() - TestType(1)).abs().maxCoeff() < TestType(sizeof(TestType) == 8 ? 1e-4 : 1e-2));
+  CHECK(r.evaluations >= r.iterations);
+}
+
+TEST_CASE("minimize_scg reports numerical trouble as a status", "[optim][scg]") {
+  auto nan_start = [](const Eigen::VectorXd&, Eigen::VectorXd& g) {
+    g.setZero(2);
+    return std::nan("");
+  };
+  const auto r = gkc::optim::minimize_scg(nan_start, Eigen::VectorXd(Eigen::VectorXd::Ones(2)));
+  CHECK(r.status == gkc::optim::Status::non_finite);
+  // NaN beyond |x| > 2: trial steps there are failures, the best finite iterate is returned
+  auto walled = [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    g = 2 * (x.array() - 3).matrix();
+    return x.cwiseAbs().maxCoeff() > 2 ? std::nan("") : (x.array() - 3).square().sum();
+  };
+  const auto r2 = gkc::optim::minimize_scg(walled, Eigen::VectorXd(Eigen::VectorXd::Zero(2)));
+  CHECK(std::isfinite(r2.value));
+  CHECK(r2.x.cwiseAbs().maxCoeff() <= 2);
+  gkc::optim::ScgOptions bad;
+  bad.max_iterations = 0;
+  CHECK_THROWS_AS(gkc::optim::minimize_scg(walled, Eigen::VectorXd(Eigen::VectorXd::Zero(2)), bad), std::invalid_argument);
+  CHECK_THROWS_AS(gkc::optim::minimize_scg(walled, Eigen::VectorXd()), std::invalid_argument);
+}
