@@ -45,6 +45,7 @@ void place_kernels(const ArticulatedModel<Scalar>& model, PosedModel<Scalar>& po
     // Σ = G Σ̃ Gᵀ from the rest eigenframe: (G U, λ), no eigen-solver (kernel_set.hpp).
     posed.anisotropic.set_frame(i, kin.rotation[l] * model.anisotropic_rest_frame(i), model.anisotropic_eigenvalues(i));
   }
+  posed.isotropic.variances = model.isotropic_variances();  // same size: a copy, no allocation
   for (Eigen::Index i = 0; i < model.num_isotropic(); ++i) {
     const std::size_t l = std::size_t(model.isotropic_segment(i));
     posed.isotropic.means.col(i).noalias() = kin.rotation[l] * model.isotropic_local_means().col(i);

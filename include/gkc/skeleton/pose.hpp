@@ -43,18 +43,22 @@ void check_pose(const Skeleton<Scalar>& skeleton, const Eigen::MatrixBase<Derive
   if (theta.size() != skeleton.num_parameters())
     throw std::invalid_argument("pose: vector has " + std::to_string(theta.size()) + " entries but the skeleton needs " +
                                 std::to_string(skeleton.num_parameters()));
+  // Runs on every forward-kinematics call: messages are built only when throwing.
   for (int l = 0; l < skeleton.size(); ++l) {
     const auto& j = skeleton.joint(l);
     const int o = skeleton.parameter_offset(l), n = parameter_count(j.kind);
-    const std::string who = "pose: joint '" + j.name + "' (parameters " + std::to_string(o) + ".." +
-                            std::to_string(o + n - 1) + ")";
+    auto who = [&] {
+      return "pose: joint '" + j.name + "' (parameters " + std::to_string(o) + ".." + std::to_string(o + n - 1) + ")";
+    };
     for (int k = o; k < o + n; ++k)
-      if (!std::isfinite(static_cast<double>(theta[k]))) throw std::invalid_argument(who + ": entry " + std::to_string(k) + " is not finite");
+      if (!std::isfinite(static_cast<double>(theta[k])))
+        throw std::invalid_argument(who() + ": entry " + std::to_string(k) + " is not finite");
     if (j.kind == JointKind::ball || j.kind == JointKind::root) {
-      const int q = j.kind == JointKind::root ? o + 3 : o;
-      check_quaternion<Scalar>(theta.template segment<4>(q), who);
+      const Quaternion4<Scalar> r = theta.template segment<4>(j.kind == JointKind::root ? o + 3 : o);
+      Scalar norm;
+      if (!internal::quaternion_ok(r, norm)) check_quaternion<Scalar>(r, who().c_str());
     } else if (j.kind == JointKind::hinge && !(theta[o] * theta[o] + theta[o + 1] * theta[o + 1] > Scalar(0))) {
-      throw std::invalid_argument(who + ": hinge pair [s, c] is zero (a rotation needs s^2 + c^2 > 0)");
+      throw std::invalid_argument(who() + ": hinge pair [s, c] is zero (a rotation needs s^2 + c^2 > 0)");
     }
   }
 }
@@ -135,7 +139,7 @@ void set_joint_quaternion(const Skeleton<Scalar>& skeleton, PoseVector<Scalar>& 
                           const Quaternion4<typename Skeleton<Scalar>::Scalar>& q) {
   internal::check_pose_size(skeleton, theta.size());
   const int l = internal::rotating_joint(skeleton, name, false);
-  check_quaternion(q, "set_joint_quaternion: joint '" + name + "'");
+  check_quaternion(q, ("set_joint_quaternion: joint '" + name + "'").c_str());
   theta.template segment<4>(skeleton.parameter_offset(l) + (skeleton.joint(l).kind == JointKind::root ? 3 : 0)) = q;
 }
 

@@ -19,12 +19,21 @@ namespace gkc {
 template <class Scalar>
 using Quaternion4 = Eigen::Matrix<Scalar, 4, 1>;
 
-/// Throws std::invalid_argument unless r is finite with ‖r‖ > 0; `what` names the caller's field
-/// (e.g. "pose: joint 'elbow_l'"). Returns ‖r‖.
+namespace internal {
+/// True if r is finite with 0 < ‖r‖ < ∞ (no allocation: the hot-path check).
 template <class Scalar>
-Scalar check_quaternion(const Quaternion4<Scalar>& r, const std::string& what) {
-  const Scalar n = r.norm();
-  if (!r.allFinite() || !(n > Scalar(0)) || !std::isfinite(static_cast<double>(n))) {
+bool quaternion_ok(const Quaternion4<Scalar>& r, Scalar& norm) {
+  norm = r.norm();
+  return r.allFinite() && norm > Scalar(0) && std::isfinite(static_cast<double>(norm));
+}
+}  // namespace internal
+
+/// Throws std::invalid_argument unless r is finite with ‖r‖ > 0; `what` names the caller's field
+/// (e.g. "pose: joint 'elbow_l'"). Returns ‖r‖. Allocates only when it throws.
+template <class Scalar>
+Scalar check_quaternion(const Quaternion4<Scalar>& r, const char* what) {
+  Scalar n;
+  if (!internal::quaternion_ok(r, n)) {
     std::ostringstream os;
     os << what << ": quaternion [" << r[0] << ", " << r[1] << ", " << r[2] << ", " << r[3]
        << "] is zero or not finite (a rotation needs ||r|| > 0)";
