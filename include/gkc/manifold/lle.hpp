@@ -17,6 +17,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace gkc {
@@ -72,6 +73,14 @@ using CentreIndices = Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1>;
 
 namespace internal {
 namespace manifold {
+
+/// Validation shared by the weight builders: D >= 1 columns, well-formed neighbours, finite points.
+template <class Derived>
+void check_weight_inputs(const Eigen::MatrixBase<Derived>& points, const NeighbourMatrix& neighbours, const char* caller) {
+  if (points.cols() < 1) throw std::invalid_argument(std::string(caller) + ": points have zero columns (dimension 0)");
+  check_neighbours(neighbours, points.rows(), caller);
+  check_points_finite(points, caller);
+}
 
 /// Relative pivot below which a local Gram matrix counts as singular: exactly singular K × K
 /// Gram matrices of 59-D differences come out with pivots ~1e-15 of the largest in double.
@@ -148,9 +157,7 @@ LleWeights<typename Derived::Scalar> lle_weights(const Eigen::MatrixBase<Derived
   using Scalar = typename Derived::Scalar;
   options.validate();
   const Eigen::Index n = points.rows(), dim = points.cols(), k = neighbours.rows();
-  if (dim < 1) throw std::invalid_argument("lle_weights: points have zero columns (dimension D = 0)");
-  internal::manifold::check_neighbours(neighbours, n, "lle_weights");
-  internal::manifold::check_points_finite(points, "lle_weights");
+  internal::manifold::check_weight_inputs(points, neighbours, "lle_weights");
   const bool regularise = options.policy == Regularization::always ||
                           (options.policy == Regularization::when_k_exceeds_dimension && k > dim);
 

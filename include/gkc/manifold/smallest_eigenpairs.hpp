@@ -32,12 +32,12 @@ enum class EigenMethod {
 /// Options of smallest_eigenpairs().
 struct SmallestEigenOptions {
   EigenMethod method = EigenMethod::automatic;  ///< default automatic
-  /// Crossover for `automatic` (default 100). Measured with bench_lle's lle/eigen_dense and
-  /// lle/eigen_sparse cases (4 smallest pairs of LLE matrices of 59-D gait-like data, K = 10; CPU
-  /// time, one core): N = 100: dense 0.43 ms, sparse 0.39 ms; N = 200: 3.5 vs 1.1 ms; N = 400:
-  /// 22.7 vs 6.4 ms. Dense grows as N³, sparse roughly as nnz(L) ~ N^1.5, so above ~100 points
-  /// the sparse solver wins; dense remains the reference (exact to rounding, no iteration).
-  Eigen::Index dense_max_size = 100;
+  /// Crossover for `automatic` (default 150). Measured with bench_lle's lle/eigen_dense and
+  /// lle/eigen_sparse cases (4 smallest pairs of LLE matrices of 59-D gait-like data, K = 10;
+  /// median CPU time, one core): N = 100: dense 0.32 ms, sparse 0.40 ms; N = 200: 2.7 vs 1.0 ms;
+  /// N = 400: 22 vs 5.2 ms. Dense grows as N³, sparse roughly as nnz(L) ~ N^1.5, so above ~150
+  /// points the sparse solver wins; dense stays the reference (exact to rounding, no iteration).
+  Eigen::Index dense_max_size = 150;
   /// Convergence test (default 1e-10): every wanted pair has ‖Mv − λv‖ ≤ tolerance·‖M‖₁.
   double tolerance = 1e-10;
   int max_iterations = 300;          ///< sparse iterations before giving up (default 300)

@@ -65,9 +65,7 @@ TopologyLleWeights<typename Derived::Scalar> topology_lle_weights(const Eigen::M
   using Scalar = typename Derived::Scalar;
   options.validate();
   const Eigen::Index n = coordinates.rows(), d = coordinates.cols(), k = neighbours.rows();
-  if (d < 1) throw std::invalid_argument("topology_lle_weights: coordinates have zero columns (d = 0)");
-  internal::manifold::check_neighbours(neighbours, n, "topology_lle_weights");
-  internal::manifold::check_points_finite(coordinates, "topology_lle_weights");
+  internal::manifold::check_weight_inputs(coordinates, neighbours, "topology_lle_weights");
   TopologyLleWeights<Scalar> out;
   out.neighbours = neighbours;
   out.weights.assign(static_cast<std::size_t>(d), Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>(k, n));
