@@ -7,6 +7,7 @@
 #include <gkc/io/pcd.hpp>
 #include <gkc/pointcloud.hpp>
 
+#include "octree_reference.hpp"
 #include "testing/data.hpp"
 
 namespace {
@@ -137,6 +138,15 @@ TEST_CASE("five_people.pcd → SoG with the floor removed (real Kinect v1 frame)
   g.validate();
   // Most leaves reach n_level: a corridor with people is far from flat along depth.
   CHECK((res.octree.levels == 6).count() > g.size() / 2);
+
+  // The octree of the real frame (NaNs included, floor removed) against the brute-force
+  // recursion of §7.2, leaf by leaf.
+  const auto above = gkc::remove_below_plane(gkc::finite_points(cloud.points), res.floor.plane,
+                                             opt.floor.distance_threshold);
+  CHECK(above.cols() == res.octree.input_points);
+  const auto oct = gkc::octree_partition(above, opt.octree, true);
+  CHECK(oct.gaussians.means == g.means);
+  gkc_test::check_against_reference(above, opt.octree, oct, 1e-6);
 #else
   WARN("GKC_SKIP: five_people.pcd is LZF-compressed and gkc::io was built without liblzf");
 #endif
