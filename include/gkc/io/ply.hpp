@@ -5,8 +5,8 @@
 /// Reading is strict so that a damaged file never gives a silently wrong cloud: a missing
 /// end_header, an element count that disagrees with the data (too few or too many data lines,
 /// truncated binary data, trailing bytes), a line with the wrong number of values, a value that
-/// does not parse or does not fit its type, list properties in the vertex element and
-/// binary_big_endian all throw std::runtime_error "path:line: problem" (line = 0 for binary).
+/// does not parse or does not fit its type, x/y/z declared as lists, a missing x/y/z and
+/// binary_big_endian all throw std::runtime_error "path:line: problem" (no line for binary data).
 #pragma once
 
 #include <Eigen/Core>
