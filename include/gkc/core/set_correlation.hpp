@@ -44,7 +44,7 @@ struct CorrelationOptions {
 
 namespace internal {
 
-constexpr Eigen::Index kChunk = 64;  ///< observations per SIMD block: 4 AVX-512 float packets.
+constexpr Eigen::Index kChunk = 64;  ///< observations per block (culling, shared variance); a multiple of every packet size.
 
 template <class Scalar>
 using ChunkArray = Eigen::Array<Scalar, 1, kChunk>;
@@ -195,17 +195,54 @@ void prepare_gradient(MeansMatrix<Scalar, Dim>* J, Eigen::Index dim, Eigen::Inde
   J->setZero();
 }
 
+/// SIMD packet of Scalar, and the few Eigen packet primitives the hot loops use. Eigen's pexp
+/// and prsqrt are its own vectorised implementations (accurate to a few ulp; no -ffast-math).
+template <class Scalar>
+struct Simd {
+  using P = typename Eigen::internal::packet_traits<Scalar>::type;
+  static constexpr int size = Eigen::internal::unpacket_traits<P>::size;
+  static P load(const Scalar* p) { return Eigen::internal::ploadu<P>(p); }
+  static P set(Scalar x) { return Eigen::internal::pset1<P>(x); }
+  static Scalar sum(const P& p) { return Eigen::internal::predux(p); }
+};
+using Eigen::internal::padd;
+using Eigen::internal::pexp;
+using Eigen::internal::pmadd;
+using Eigen::internal::pmul;
+using Eigen::internal::prsqrt;
+using Eigen::internal::psub;
+
+/// x^{n/2} for a packet, given x and x^{-1/2}·x = √x cheaply: x^{⌊n/2⌋}·(√x if n odd).
+template <int N, class P>
+P half_power_packet(const P& x, const P& sqrt_x) {
+  P p = N >= 2 ? x : sqrt_x;
+  for (int k = 4; k <= N; k += 2) p = pmul(p, x);
+  if (N >= 2 && N % 2) p = pmul(p, sqrt_x);
+  return p;
+}
+
 /// Aniso template (in eigenframes) × isotropic observations, fixed Dim. Returns Σ_ij w_i v_j K_ij
-/// and accumulates the mean gradients (and, if asked, covariance gradients) of the template.
-template <bool kCut, class Scalar, int Dim>
+/// and the template's mean gradients (and, if asked, covariance gradients).
+/// Per pair, in a_i's eigenframe U: e = Uᵀ(μ_b − μ_a), t_k = λ_k + σ_b², q = Σ e_k²/t_k,
+/// K = w v (2π)^{n/2} √(|Σ_a| σ_b^{2n} / Π t_k) e^{−q/2}; 1/t_k = r Π_{m≠k} t_m with r = (Π t)^{-1}
+/// = rsqrt(Π t)², so a pair costs one rsqrt, one exp and a few dozen multiply-adds.
+template <bool kCut, bool kGrad, bool kCov, class Scalar, int Dim>
 Scalar aniso_iso(const AnisotropicSet<Scalar, Dim>& a, const PaddedObservations<Scalar, Dim>& obs, Scalar cutoff,
                  MeansMatrix<Scalar, Dim>* J_means, std::vector<Eigen::Matrix<Scalar, Dim, Dim>>* J_cov) {
   static_assert(Dim > 0, "fast path needs a compile-time dimension");
-  using Chunk = ChunkArray<Scalar>;
+  GKC_ASSERT(kGrad == (J_means != nullptr || J_cov != nullptr) && kCov == (J_cov != nullptr), "aniso_iso: flags");
+  using V = Simd<Scalar>;
+  using P = typename V::P;
   using Vector = Eigen::Matrix<Scalar, Dim, 1>;
   using Matrix = Eigen::Matrix<Scalar, Dim, Dim>;
+  constexpr int W = V::size;
+  constexpr int kOuter = Dim * (Dim + 1) / 2;
   const Scalar norm = std::pow(two_pi<Scalar>(), Scalar(Dim) / Scalar(2));
-  const bool want_grad = J_means != nullptr || J_cov != nullptr;
+  const Scalar* mrow[Dim];
+  for (int m = 0; m < Dim; ++m) mrow[m] = obs.means.row(m).data();
+  const Scalar* var = obs.variances.data();
+  const Scalar* fac = obs.factors.data();
+  const P minus_half = V::set(Scalar(-0.5));
   Scalar total = 0;
   for (Eigen::Index i = 0; i < a.size(); ++i) {
     if (a.weights[i] == Scalar(0)) continue;  // invisible: contributes nothing, gradient 0
@@ -215,72 +252,82 @@ Scalar aniso_iso(const AnisotropicSet<Scalar, Dim>& a, const PaddedObservations<
     const Vector c = U.transpose() * mu;
     const Scalar Ci = a.weights[i] * norm * std::sqrt(lam.prod());
     const Scalar lam_max = lam.maxCoeff();
-    Chunk acc_value = Chunk::Zero();
-    Chunk acc_g[Dim];        // Σ K inv_t_k e_k, in a_i's eigenframe
-    Chunk acc_inv_t[Dim];    // Σ K inv_t_k            (covariance gradient only)
-    Chunk acc_outer[Dim * (Dim + 1) / 2];  // Σ K v_k v_l, v = inv_t ∘ e
-    for (int k = 0; k < Dim; ++k) acc_g[k].setZero(), acc_inv_t[k].setZero();
-    for (auto& x : acc_outer) x.setZero();
+    P Uk[Dim][Dim], lamk[Dim], minus_c[Dim];
+    for (int k = 0; k < Dim; ++k) {
+      for (int m = 0; m < Dim; ++m) Uk[k][m] = V::set(U(m, k));
+      lamk[k] = V::set(lam[k]);
+      minus_c[k] = V::set(-c[k]);
+    }
+    const P Cp = V::set(Ci);
+    P acc_value = V::set(0), acc_g[Dim], acc_inv_t[Dim], acc_outer[kOuter];
+    for (int k = 0; k < Dim; ++k) acc_g[k] = acc_inv_t[k] = V::set(0);
+    for (auto& x : acc_outer) x = V::set(0);
 
     for (Eigen::Index ch = 0; ch < obs.chunks; ++ch) {
       if (kCut && Scalar(0.5) * obs.box_distance_sq(ch, mu) / (lam_max + obs.max_variance[ch]) > cutoff) continue;
-      const Eigen::Index off = ch * kChunk;
-      Chunk e[Dim], inv_t[Dim];
-      for (int k = 0; k < Dim; ++k) {
-        e[k] = Chunk::Constant(-c[k]);
-        for (int m = 0; m < Dim; ++m) e[k] += U(m, k) * obs.means.row(m).template segment<kChunk>(off);
-      }
-      Chunk q, coef;
-      const auto f = obs.factors.template segment<kChunk>(off);
-      if (obs.uniform[std::size_t(ch)]) {
-        // One variance in this chunk: S⁻¹ and |S| are per-chunk scalars.
-        const Scalar s = obs.variances[off];
+      const bool uniform = obs.uniform[std::size_t(ch)] != 0;
+      P u_inv_t[Dim], u_rs = V::set(0);
+      if (uniform) {
+        // One variance in this chunk (an octree level): S⁻¹ and |S| are per-chunk constants.
+        const Scalar s = var[ch * kChunk];
         Scalar prod = 1;
-        for (int k = 0; k < Dim; ++k) prod *= lam[k] + s;
-        for (int k = 0; k < Dim; ++k) inv_t[k] = Chunk::Constant(Scalar(1) / (lam[k] + s));
-        q = e[0].square() * inv_t[0];
-        for (int k = 1; k < Dim; ++k) q += e[k].square() * inv_t[k];
-        coef = (Ci / std::sqrt(prod)) * f;
-      } else {
-        const auto s = obs.variances.template segment<kChunk>(off);
-        // t_k = λ_k + σ²; 1/t_k = Π_{m≠k} t_m / Π t_m: one division for all k.
-        Chunk t[Dim], prefix[Dim + 1];
-        prefix[0].setOnes();
-        for (int k = 0; k < Dim; ++k) t[k] = s + lam[k], prefix[k + 1] = prefix[k] * t[k];
-        const Chunk rs = prefix[Dim].sqrt().inverse();  // |S|^{-1/2}
-        const Chunk r = rs.square();
-        Chunk suffix = r;
-        for (int k = Dim - 1; k >= 0; --k) {
-          inv_t[k] = prefix[k] * suffix;
-          suffix *= t[k];
+        for (int k = 0; k < Dim; ++k) prod *= lam[k] + s, u_inv_t[k] = V::set(Scalar(1) / (lam[k] + s));
+        u_rs = V::set(Scalar(1) / std::sqrt(prod));
+      }
+      // The block body, instantiated for the shared-variance and per-observation cases so that
+      // neither carries the other's registers.
+      auto block = [&](auto uniform_tag) {
+        constexpr bool kUniform = decltype(uniform_tag)::value;
+        for (Eigen::Index off = ch * kChunk; off < (ch + 1) * kChunk; off += W) {
+          P e[Dim];
+          for (int k = 0; k < Dim; ++k) {
+            e[k] = minus_c[k];
+            for (int m = 0; m < Dim; ++m) e[k] = pmadd(Uk[k][m], V::load(mrow[m] + off), e[k]);
+          }
+          P inv_t[Dim], rs;
+          if constexpr (kUniform) {
+            for (int k = 0; k < Dim; ++k) inv_t[k] = u_inv_t[k];
+            rs = u_rs;
+          } else {
+            const P s = V::load(var + off);
+            P t[Dim], prefix[Dim + 1];
+            prefix[0] = V::set(1);
+            for (int k = 0; k < Dim; ++k) t[k] = padd(s, lamk[k]), prefix[k + 1] = pmul(prefix[k], t[k]);
+            rs = prsqrt(prefix[Dim]);  // |S|^{-1/2}
+            P suffix = pmul(rs, rs);   // |S|^{-1}
+            for (int k = Dim - 1; k >= 0; --k) inv_t[k] = pmul(prefix[k], suffix), suffix = pmul(suffix, t[k]);
+          }
+          P v[Dim];
+          for (int k = 0; k < Dim; ++k) v[k] = pmul(inv_t[k], e[k]);
+          P q = pmul(v[0], e[0]);
+          for (int k = 1; k < Dim; ++k) q = pmadd(v[k], e[k], q);
+          P K = pmul(pmul(Cp, V::load(fac + off)), pmul(rs, pexp(pmul(minus_half, q))));
+          if constexpr (kCut)
+            K = Eigen::internal::pselect(Eigen::internal::pcmp_lt(V::set(Scalar(2) * cutoff), q), V::set(0), K);
+          acc_value = padd(acc_value, K);
+          if constexpr (kGrad)
+            for (int k = 0; k < Dim; ++k) acc_g[k] = pmadd(K, v[k], acc_g[k]);
+          if constexpr (kCov) {
+            int p = 0;
+            for (int k = 0; k < Dim; ++k) {
+              acc_inv_t[k] = pmadd(K, inv_t[k], acc_inv_t[k]);
+              const P Kv = pmul(K, v[k]);
+              for (int l = k; l < Dim; ++l) acc_outer[p] = pmadd(Kv, v[l], acc_outer[p]), ++p;
+            }
+          }
         }
-        q = e[0].square() * inv_t[0];
-        for (int k = 1; k < Dim; ++k) q += e[k].square() * inv_t[k];
-        coef = Ci * f * rs;
-      }
-      Chunk K = coef * (Scalar(-0.5) * q).exp();
-      if (kCut) K = (Scalar(0.5) * q > cutoff).select(Chunk::Zero(), K);
-      acc_value += K;
-      if (!want_grad) continue;
-      Chunk v[Dim];
-      for (int k = 0; k < Dim; ++k) {
-        v[k] = inv_t[k] * e[k];
-        acc_g[k] += K * v[k];
-      }
-      if (J_cov) {
-        int p = 0;
-        for (int k = 0; k < Dim; ++k) {
-          acc_inv_t[k] += K * inv_t[k];
-          for (int l = k; l < Dim; ++l) acc_outer[p++] += K * v[k] * v[l];
-        }
-      }
+      };
+      if (uniform)
+        block(std::true_type{});
+      else
+        block(std::false_type{});
     }
-    const Scalar value_i = acc_value.sum();
+    const Scalar value_i = V::sum(acc_value);
     total += value_i;
     if (J_means) {
       // ∂K/∂μ_a = K S⁻¹(μ_b − μ_a) = K U diag(1/t) e.
       Vector g;
-      for (int k = 0; k < Dim; ++k) g[k] = acc_g[k].sum();
+      for (int k = 0; k < Dim; ++k) g[k] = V::sum(acc_g[k]);
       J_means->col(i) = U * g;
     }
     if (J_cov) {
@@ -288,68 +335,82 @@ Scalar aniso_iso(const AnisotropicSet<Scalar, Dim>& a, const PaddedObservations<
       Matrix G;
       int p = 0;
       for (int k = 0; k < Dim; ++k)
-        for (int l = k; l < Dim; ++l) G(k, l) = G(l, k) = acc_outer[p++].sum();
-      for (int k = 0; k < Dim; ++k) G(k, k) += value_i / lam[k] - acc_inv_t[k].sum();
+        for (int l = k; l < Dim; ++l) G(k, l) = G(l, k) = V::sum(acc_outer[p++]);
+      for (int k = 0; k < Dim; ++k) G(k, k) += value_i / lam[k] - V::sum(acc_inv_t[k]);
       (*J_cov)[std::size_t(i)] = Scalar(0.5) * U * G * U.transpose();
     }
   }
   return total;
 }
 
-/// Isotropic template × isotropic observations (eq. 5.3 per pair), fixed Dim.
-template <bool kCut, class Scalar, int Dim>
+/// Isotropic template × isotropic observations (eq. 5.3 per pair), fixed Dim: with
+/// s = σ_a² + σ_b² and d = μ_b − μ_a, K = w v (2π σ_a² σ_b² / s)^{n/2} e^{−|d|²/(2s)}.
+template <bool kCut, bool kGrad, bool kVar, class Scalar, int Dim>
 Scalar iso_iso(const IsotropicSet<Scalar, Dim>& a, const PaddedObservations<Scalar, Dim>& obs, Scalar cutoff,
                MeansMatrix<Scalar, Dim>* J_means, Eigen::Array<Scalar, 1, Eigen::Dynamic>* J_var) {
   static_assert(Dim > 0, "fast path needs a compile-time dimension");
-  using Chunk = ChunkArray<Scalar>;
+  using V = Simd<Scalar>;
+  using P = typename V::P;
+  constexpr int W = V::size;
   const Scalar norm = std::pow(two_pi<Scalar>(), Scalar(Dim) / Scalar(2));
-  const bool want_grad = J_means != nullptr || J_var != nullptr;
+  const Scalar* mrow[Dim];
+  for (int m = 0; m < Dim; ++m) mrow[m] = obs.means.row(m).data();
+  const Scalar* var = obs.variances.data();
+  const Scalar* fac = obs.factors.data();
+  const P minus_half = V::set(Scalar(-0.5)), n_dim = V::set(Scalar(Dim));
   Scalar total = 0;
   for (Eigen::Index i = 0; i < a.size(); ++i) {
     if (a.weights[i] == Scalar(0)) continue;
     const Scalar sa = a.variances[i];
     const Eigen::Matrix<Scalar, Dim, 1> mu = a.means.col(i);
-    const Scalar Ci = a.weights[i] * norm * half_power(sa, Dim);
-    Chunk acc_value = Chunk::Zero(), acc_var = Chunk::Zero();
-    Chunk acc_g[Dim];
-    for (auto& x : acc_g) x.setZero();
+    P mup[Dim];
+    for (int k = 0; k < Dim; ++k) mup[k] = V::set(mu[k]);
+    const P Cp = V::set(a.weights[i] * norm * half_power(sa, Dim)), sap = V::set(sa);
+    P acc_value = V::set(0), acc_var = V::set(0), acc_g[Dim];
+    for (auto& x : acc_g) x = V::set(0);
     for (Eigen::Index ch = 0; ch < obs.chunks; ++ch) {
       if (kCut && Scalar(0.5) * obs.box_distance_sq(ch, mu) / (sa + obs.max_variance[ch]) > cutoff) continue;
-      const Eigen::Index off = ch * kChunk;
-      Chunk d[Dim];
-      d[0] = obs.means.row(0).template segment<kChunk>(off) - mu[0];
-      Chunk d2 = d[0].square();
-      for (int k = 1; k < Dim; ++k) {
-        d[k] = obs.means.row(k).template segment<kChunk>(off) - mu[k];
-        d2 += d[k].square();
+      for (Eigen::Index off = ch * kChunk; off < (ch + 1) * kChunk; off += W) {
+        P d[Dim];
+        d[0] = psub(V::load(mrow[0] + off), mup[0]);
+        P d2 = pmul(d[0], d[0]);
+        for (int k = 1; k < Dim; ++k) d[k] = psub(V::load(mrow[k] + off), mup[k]), d2 = pmadd(d[k], d[k], d2);
+        const P rs = prsqrt(padd(V::load(var + off), sap));  // s^{-1/2}
+        const P r = pmul(rs, rs);
+        const P q = pmul(d2, r);
+        P K = pmul(pmul(Cp, V::load(fac + off)), pmul(half_power_packet<Dim>(r, rs), pexp(pmul(minus_half, q))));
+        if constexpr (kCut)
+          K = Eigen::internal::pselect(Eigen::internal::pcmp_lt(V::set(Scalar(2) * cutoff), q), V::set(0), K);
+        acc_value = padd(acc_value, K);
+        if constexpr (kGrad) {
+          const P Kr = pmul(K, r);
+          for (int k = 0; k < Dim; ++k) acc_g[k] = pmadd(Kr, d[k], acc_g[k]);
+          // ∂K/∂σ_a² = ½K(n/σ_a² − n/s + |d|²/s²).
+          if constexpr (kVar) acc_var = pmadd(Kr, psub(q, n_dim), acc_var);
+        }
       }
-      Chunk r, coef;
-      const auto f = obs.factors.template segment<kChunk>(off);
-      if (obs.uniform[std::size_t(ch)]) {
-        const Scalar rs = Scalar(1) / (sa + obs.variances[off]);
-        r = Chunk::Constant(rs);
-        coef = (Ci * half_power(rs, Dim)) * f;
-      } else {
-        r = (obs.variances.template segment<kChunk>(off) + sa).inverse();
-        coef = Ci * f * half_power(r, Dim);
-      }
-      const Chunk q = d2 * r;
-      Chunk K = coef * (Scalar(-0.5) * q).exp();
-      if (kCut) K = (Scalar(0.5) * q > cutoff).select(Chunk::Zero(), K);
-      acc_value += K;
-      if (!want_grad) continue;
-      const Chunk Kr = K * r;
-      for (int k = 0; k < Dim; ++k) acc_g[k] += Kr * d[k];
-      // ∂K/∂σ_a² = ½K(n/σ_a² − n/s + |d|²/s²), s = σ_a² + σ_b².
-      if (J_var) acc_var += Kr * (d2 * r - Scalar(Dim));
     }
-    const Scalar value_i = acc_value.sum();
+    const Scalar value_i = V::sum(acc_value);
     total += value_i;
     if (J_means)
-      for (int k = 0; k < Dim; ++k) (*J_means)(k, i) = acc_g[k].sum();
-    if (J_var) (*J_var)[i] = Scalar(0.5) * (Scalar(Dim) * value_i / sa + acc_var.sum());
+      for (int k = 0; k < Dim; ++k) (*J_means)(k, i) = V::sum(acc_g[k]);
+    if (J_var) (*J_var)[i] = Scalar(0.5) * (Scalar(Dim) * value_i / sa + V::sum(acc_var));
   }
   return total;
+}
+
+/// Calls f(integral_constant<bool, x>...) for three run-time flags: the hot loops are compiled
+/// once per combination, so a value-only call carries no gradient registers.
+template <class F>
+auto dispatch3(bool x, bool y, bool z, F&& f) {
+  using T = std::true_type;
+  using N = std::false_type;
+  if (x) {
+    if (y) return z ? f(T{}, T{}, T{}) : f(T{}, T{}, N{});
+    return z ? f(T{}, N{}, T{}) : f(T{}, N{}, N{});
+  }
+  if (y) return z ? f(N{}, T{}, T{}) : f(N{}, T{}, N{});
+  return z ? f(N{}, N{}, T{}) : f(N{}, N{}, N{});
 }
 
 /// Anisotropic × anisotropic in 3-D: S = Σ_a + Σ_b per pair through its cofactor matrix.
@@ -452,9 +513,12 @@ Scalar correlation(const AnisotropicSet<Scalar, Dim>& a, const IsotropicSet<Scal
     return internal::generic_sets(a, b, options.cutoff_exponent, J_kc_means);
   } else {
     ws.iso.assign(b);
-    return std::isinf(options.cutoff_exponent)
-               ? internal::aniso_iso<false>(a, ws.iso, options.cutoff_exponent, J_kc_means, J_kc_covariances)
-               : internal::aniso_iso<true>(a, ws.iso, options.cutoff_exponent, J_kc_means, J_kc_covariances);
+    return internal::dispatch3(std::isfinite(options.cutoff_exponent), J_kc_means || J_kc_covariances,
+                               J_kc_covariances != nullptr, [&](auto cut, auto grad, auto cov) {
+                                 return internal::aniso_iso<decltype(cut)::value, decltype(grad)::value,
+                                                            decltype(cov)::value>(
+                                     a, ws.iso, options.cutoff_exponent, J_kc_means, J_kc_covariances);
+                               });
   }
 }
 
@@ -475,9 +539,12 @@ Scalar correlation(const IsotropicSet<Scalar, Dim>& a, const IsotropicSet<Scalar
     return internal::generic_sets(a, b, options.cutoff_exponent, J_kc_means);
   } else {
     ws.iso.assign(b);
-    return std::isinf(options.cutoff_exponent)
-               ? internal::iso_iso<false>(a, ws.iso, options.cutoff_exponent, J_kc_means, J_kc_variances)
-               : internal::iso_iso<true>(a, ws.iso, options.cutoff_exponent, J_kc_means, J_kc_variances);
+    return internal::dispatch3(std::isfinite(options.cutoff_exponent), J_kc_means || J_kc_variances,
+                               J_kc_variances != nullptr, [&](auto cut, auto grad, auto var) {
+                                 return internal::iso_iso<decltype(cut)::value, decltype(grad)::value,
+                                                          decltype(var)::value>(
+                                     a, ws.iso, options.cutoff_exponent, J_kc_means, J_kc_variances);
+                               });
   }
 }
 
