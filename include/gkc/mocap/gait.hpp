@@ -7,6 +7,7 @@
 #include <gkc/mocap/skeleton.hpp>
 
 #include <array>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
