@@ -8,6 +8,7 @@
 #include "gp/learn.hpp"
 #include "gp/likelihood.hpp"
 #include "gp/local_learning.hpp"
+#include "gp/manifold_prior.hpp"
 #include "gp/model.hpp"
 #include "gp/predict.hpp"
 #include "gp/serialize.hpp"
