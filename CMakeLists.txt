@@ -55,6 +55,11 @@ endif()
 # --- private warning / optimisation flags for gkc's own programs --------------
 add_library(gkc_dev_flags INTERFACE)
 target_compile_options(gkc_dev_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false "may be used uninitialized" inside its own avx512fintrin.h when Eigen's
+  # AVX-512 packets are inlined at -O3 -march=native; the warning is not about gkc's code.
+  target_compile_options(gkc_dev_flags INTERFACE -Wno-maybe-uninitialized)
+endif()
 if(GKC_SANITIZE)
   target_compile_options(gkc_dev_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(gkc_dev_flags INTERFACE -fsanitize=address,undefined)
