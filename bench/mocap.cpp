@@ -1,9 +1,11 @@
-// Benchmarks: parse + FK of a 1-minute 120 fps AMC (walker-generated), cycle extraction over the staged trials.
+// Benchmarks: parse + FK of a 1-minute 120 fps AMC (walker-generated), cycle extraction over the staged
+// walking trials (7 AMC, 20 BVH, 23 subject-35 CSVs).
 #include <benchmark/benchmark.h>
 #include <gkc/io/mocap.hpp>
 #include <gkc/mocap.hpp>
 #include <gkc/testing/data_dir.hpp>
 
+#include <filesystem>
 #include <sstream>
 
 namespace {
@@ -72,6 +74,12 @@ void cycle_extraction_all_trials(benchmark::State& state) {
         const auto bv = gkc::read_bvh(d + "cmu_bvh/" + b + ".bvh", {gkc::cmu_length_unit_mm});
         t.emplace_back(gkc::gait_from_bvh(bv.skeleton, bv.motion), bv.motion.frame_time);
       }
+      const auto s35 = gkc::read_asf(d + "cmu/35/35.asf");
+      for (const auto& e : std::filesystem::directory_iterator(d + "cmu/35/csv_30fps_from_cmu35WalkJog"))
+        if (e.path().extension() == ".csv") {
+          const auto m = gkc::read_channel_csv(e.path().string(), s35);
+          t.emplace_back(gkc::gait_from_motion(s35, m), m.frame_time);
+        }
     } catch (const std::exception&) {
       t.clear();
     }
