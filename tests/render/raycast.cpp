@@ -51,7 +51,7 @@ double oracle_capsule(const WorldRay& ray, const Eigen::Vector3d& a, const Eigen
                       bool* converged) {
   double s = 0;
   *converged = true;
-  for (int i = 0; i < 200000; ++i) {
+  for (int i = 0; i < 20000; ++i) {
     const double d = capsule_sdf(ray.origin + s * ray.direction, a, b, r);
     if (d < 1e-11) return s;
     s += d;
@@ -157,19 +157,19 @@ TEST_CASE("render raycast: capsules match a sphere-tracing oracle per pixel", "[
     for (int v = 0; v < cam.intrinsics.height; ++v)
       for (int u = 0; u < cam.intrinsics.width; ++u) {
         const WorldRay ray = world_ray(cam, u, v);
-        if (std::abs(ray_segment_distance(ray, c.a, c.b) - c.r) < 1e-6) {
-          ++skipped;  // grazing: hit or miss is decided by rounding
-          continue;
-        }
         bool converged;
         const double s = oracle_capsule(ray, c.a, c.b, c.r, &converged);
-        REQUIRE(converged);
-        if (s == inf) {
-          REQUIRE(depth(v, u) == 0);
-        } else {
-          ++hits;
-          REQUIRE(depth(v, u) == Approx(s * ray.depth_per_length).margin(1e-9));
+        const bool agree = converged && (s == inf) == (depth(v, u) == 0) &&
+                           (s == inf || std::abs(depth(v, u) - s * ray.depth_per_length) < 1e-9);
+        if (!agree) {
+          // Only a grazing ray may be undecided, decided differently by rounding, or slow for
+          // sphere tracing (whose stopping error grows as the incidence flattens).
+          INFO("pixel " << u << ", " << v << " depth " << depth(v, u) << " oracle " << s * ray.depth_per_length);
+          REQUIRE(std::abs(ray_segment_distance(ray, c.a, c.b) - c.r) < 1e-6);
+          ++skipped;
+          continue;
         }
+        hits += s < inf;
       }
     CHECK(hits > 100);
     CHECK(skipped < 10);

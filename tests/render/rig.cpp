@@ -136,7 +136,7 @@ TEST_CASE("render rig: posed surfaces follow their joints and the lowest point i
   forward_kinematics(rig, pose, f);
   CHECK(lowest_surface_height(rig, f) == Approx(1.0).epsilon(1e-12));
   gkc::render::Scene scene;
-  add_rig_surfaces(rig, f, scene);
+  pose_rig_surfaces(rig, f, scene);
   REQUIRE(scene.ellipsoids.size() == 1);
   CHECK((scene.ellipsoids.centres.col(0) - Eigen::Vector3d(1, 1.5, 0)).norm() < 1e-12);
   CHECK((scene.capsules.b.col(0) - Eigen::Vector3d(0, 1.5, 0)).norm() < 1e-12);

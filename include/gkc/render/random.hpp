@@ -1,5 +1,5 @@
 /// @file
-/// Portable seeded sampling for the renderer: the same numbers from a seed on every platform.
+/// Portable seeded sampling for the renderer: the same uniform draws from a seed on every standard library.
 #pragma once
 
 #include <cmath>
@@ -10,8 +10,9 @@ namespace render {
 namespace internal {
 
 /// Uniform double in [0, 1) from the top 53 bits of one mt19937_64 draw. Unlike
-/// std::uniform_real_distribution this is identical on every standard library, so sequences are
-/// reproducible from a seed everywhere (mt19937_64's output is fixed by the standard).
+/// std::uniform_real_distribution (whose algorithm each standard library chooses) this is the
+/// same everywhere, since mt19937_64's output is fixed by the standard; samples that go through
+/// std::log/std::sqrt can still differ in the last bit between maths libraries.
 inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 /// Uniform double in [lo, hi).

@@ -176,16 +176,30 @@ inline Eigen::Matrix3Xd joint_positions(const BodyRig& rig, const RigPose& pose)
   return f.positions;
 }
 
-/// Appends the rig's capsules and ellipsoids, posed by `frames`, to `scene`.
-inline void add_rig_surfaces(const BodyRig& rig, const RigFrames& frames, Scene& scene) {
-  for (const CapsuleAttachment& c : rig.capsules) {
+/// Replaces the ellipsoids and capsules of `scene` by the rig's, posed by `frames` (planes are
+/// left alone). Reuses the scene's storage: no allocation once it has held this rig.
+inline void pose_rig_surfaces(const BodyRig& rig, const RigFrames& frames, Scene& scene) {
+  const Eigen::Index nc = static_cast<Eigen::Index>(rig.capsules.size());
+  const Eigen::Index ne = static_cast<Eigen::Index>(rig.ellipsoids.size());
+  scene.capsules.a.resize(3, nc);
+  scene.capsules.b.resize(3, nc);
+  scene.capsules.radius.resize(nc);
+  for (Eigen::Index i = 0; i < nc; ++i) {
+    const CapsuleAttachment& c = rig.capsules[i];
     const Eigen::Matrix3d r = frames.rotation(c.joint);
-    const Eigen::Vector3d p = frames.positions.col(c.joint);
-    add_capsule(scene, p + r * c.a, p + r * c.b, c.radius);
+    scene.capsules.a.col(i) = frames.positions.col(c.joint) + r * c.a;
+    scene.capsules.b.col(i) = frames.positions.col(c.joint) + r * c.b;
+    scene.capsules.radius(i) = c.radius;
   }
-  for (const EllipsoidAttachment& e : rig.ellipsoids) {
+  scene.ellipsoids.centres.resize(3, ne);
+  scene.ellipsoids.axes.resize(9, ne);
+  scene.ellipsoids.radii.resize(3, ne);
+  for (Eigen::Index i = 0; i < ne; ++i) {
+    const EllipsoidAttachment& e = rig.ellipsoids[i];
     const Eigen::Matrix3d r = frames.rotation(e.joint);
-    add_ellipsoid(scene, frames.positions.col(e.joint) + r * e.centre, r * e.rotation, e.radii);
+    scene.ellipsoids.centres.col(i) = frames.positions.col(e.joint) + r * e.centre;
+    Eigen::Map<Eigen::Matrix3d>(scene.ellipsoids.axes.col(i).data()) = r * e.rotation;
+    scene.ellipsoids.radii.col(i) = e.radii;
   }
 }
 

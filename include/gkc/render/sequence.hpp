@@ -11,6 +11,7 @@
 #include <gkc/render/scene.hpp>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <sstream>
@@ -90,13 +91,23 @@ struct DepthSequence {
   }
 };
 
-/// The scene of one posed frame: the rig's surfaces plus the floor / back wall of `options`.
+/// The scene of one posed frame: the rig's surfaces plus the floor / back wall of `options`
+/// (reusing the scene's storage, so rendering a sequence allocates nothing per frame).
 inline void build_scene(const BodyRig& rig, const RigFrames& frames, const SceneOptions& options, Scene& scene) {
   options.validate();
-  scene.clear();
-  add_rig_surfaces(rig, frames, scene);
-  if (options.floor) add_plane(scene, Eigen::Vector3d::UnitY(), 0.0);
-  if (options.back_wall) add_plane(scene, Eigen::Vector3d::UnitZ(), options.back_wall_z_m);
+  pose_rig_surfaces(rig, frames, scene);
+  const Eigen::Index n = (options.floor ? 1 : 0) + (options.back_wall ? 1 : 0);
+  scene.planes.normals.resize(3, n);
+  scene.planes.offsets.resize(n);
+  Eigen::Index i = 0;
+  if (options.floor) {
+    scene.planes.normals.col(i) = Eigen::Vector3d::UnitY();  // y = 0
+    scene.planes.offsets(i++) = 0.0;
+  }
+  if (options.back_wall) {
+    scene.planes.normals.col(i) = Eigen::Vector3d::UnitZ();  // z = back_wall_z_m
+    scene.planes.offsets(i++) = options.back_wall_z_m;
+  }
 }
 
 /// Renders every frame of `motion` (noise drawn from options.noise_seed, frame after frame).
