@@ -1,9 +1,15 @@
 // Renders a short synthetic walking sequence at 176×144 (SMMC-10's ToF resolution) and writes
 // each frame as a 16-bit binary PGM (P5, big-endian, millimetres, 0 = invalid) plus joints.csv
-// with the ground-truth world joint positions (metres).
+// with the ground-truth world joint positions (metres). When gkc::io has libpng it also writes the
+// sequence in gkc::io's folder format (png/intrinsics.txt + 16-bit PNG frames) and reads frame 0
+// back to check the round trip.
 //
 // Usage: render_depth_sequence [output_dir]   (default: <temp dir>/gkc_render_depth_sequence)
 #include <gkc/render.hpp>
+#if defined(GKC_HAVE_PNG) && __has_include(<gkc/io/depth_sequence.hpp>)
+#include <gkc/io/depth_sequence.hpp>
+#define GKC_EXAMPLE_WRITE_PNG 1
+#endif
 
 #include <cstdint>
 #include <cstdio>
@@ -40,8 +46,15 @@ int main(int argc, char** argv) try {
   const r::DepthSequence seq = r::make_depth_sequence(r::MotionKind::walk, frames, /*seed=*/7,
                                                       r::smmc10_tof_intrinsics());
 
+  // camera.txt: intrinsics and the 4×4 world_from_camera (camera x right, y down, z forward).
+  std::ofstream cam(dir / "camera.txt");
+  const r::Intrinsics& in = seq.camera.intrinsics;
+  cam << "width " << in.width << "\nheight " << in.height << "\nfx " << in.fx << "\nfy " << in.fy << "\ncx " << in.cx
+      << "\ncy " << in.cy << "\nworld_from_camera\n" << seq.camera.world_from_camera.matrix() << "\n";
+
   std::ofstream csv(dir / "joints.csv");
-  csv << "frame,joint,name,x_m,y_m,z_m\n";
+  csv.precision(9);
+  csv << "frame,joint,name,x_m,y_m,z_m\n";  // world frame: y up, floor y = 0
   long valid = 0;
   for (int f = 0; f < seq.size(); ++f) {
     char name[32];
@@ -54,10 +67,29 @@ int main(int argc, char** argv) try {
   }
   if (!csv) throw std::runtime_error("cannot write " + (dir / "joints.csv").string());
 
+#ifdef GKC_EXAMPLE_WRITE_PNG
+  gkc::PinholeIntrinsics<double> k;
+  k.fx = seq.camera.intrinsics.fx;
+  k.fy = seq.camera.intrinsics.fy;
+  k.cx = seq.camera.intrinsics.cx;
+  k.cy = seq.camera.intrinsics.cy;
+  k.depth_scale = 0.001;  // millimetres
+  k.width = seq.camera.intrinsics.width;
+  k.height = seq.camera.intrinsics.height;
+  const std::string png_dir = (dir / "png").string();
+  gkc::write_depth_sequence_info(png_dir, k, seq.fps, seq.frames.size());
+  for (int f = 0; f < seq.size(); ++f) gkc::write_depth_frame(png_dir, f, seq.frames[f]);
+  const gkc::DepthSequence back = gkc::read_depth_sequence(png_dir);
+  const bool same = back.size() == seq.frames.size() && gkc::read_depth_frame(back, 0).matrix() == seq.frames[0];
+  std::cout << "PNG sequence: " << png_dir << " (" << back.size() << " frames, frame 0 round trip "
+            << (same ? "exact" : "MISMATCH") << ")\n";
+  if (!same) return 1;
+#endif
+
   const int pelvis = 0;
   const Eigen::Vector3d p0 = seq.joints.front().col(pelvis), p1 = seq.joints.back().col(pelvis);
   std::cout << "wrote " << seq.size() << " frames of " << seq.camera.intrinsics.width << "x"
-            << seq.camera.intrinsics.height << " (16-bit PGM, mm) and joints.csv (" << seq.joint_names.size()
+            << seq.camera.intrinsics.height << " (16-bit PGM, mm), camera.txt and joints.csv (" << seq.joint_names.size()
             << " joints, m) to " << dir.string() << "\n"
             << "valid pixels per frame: " << valid / seq.size() << " of "
             << seq.frames.front().size() << "\n"
