@@ -8,11 +8,6 @@ using namespace gkc::render;
 
 namespace {
 
-NoiseModel quiet() {
-  NoiseModel m = NoiseModel::none();
-  return m;
-}
-
 /// Binomial 5σ band for an observed fraction.
 bool within_binomial(double observed, double p, double n) {
   return std::abs(observed - p) <= 5 * std::sqrt(p * (1 - p) / n) + 1e-12;
@@ -21,7 +16,7 @@ bool within_binomial(double observed, double p, double n) {
 }  // namespace
 
 TEST_CASE("render noise: depth noise has the model's mean and depth-dependent std", "[render][noise]") {
-  NoiseModel m = quiet();
+  NoiseModel m = NoiseModel::none();
   m.sigma_constant_m = 0.002;
   m.sigma_quadratic_per_m = 0.0008;
   m.quantisation_step_m = 0.001;
@@ -46,7 +41,7 @@ TEST_CASE("render noise: depth noise has the model's mean and depth-dependent st
 }
 
 TEST_CASE("render noise: quantisation rounds to the step", "[render][noise]") {
-  NoiseModel m = quiet();
+  NoiseModel m = NoiseModel::none();
   m.sigma_constant_m = 0.006;
   m.quantisation_step_m = 0.005;
   const DepthImageMetres clean = DepthImageMetres::Constant(100, 100, 2.3456);
@@ -70,7 +65,7 @@ TEST_CASE("render noise: quantisation rounds to the step", "[render][noise]") {
 }
 
 TEST_CASE("render noise: outlier and dropout fractions match their probabilities", "[render][noise]") {
-  NoiseModel m = quiet();
+  NoiseModel m = NoiseModel::none();
   m.dropout_probability = 0.03;
   m.outlier_probability = 0.02;
   m.min_range_m = 0.5;
@@ -103,7 +98,7 @@ TEST_CASE("render noise: silhouette-edge pixels go missing with the edge probabi
   // each stripe are edge pixels, columns 1 and 2 are not.
   DepthImageMetres clean(300, 400);
   for (int u = 0; u < 400; ++u) clean.col(u).setConstant((u / 4) % 2 ? 3.0 : 2.0);
-  NoiseModel m = quiet();
+  NoiseModel m = NoiseModel::none();
   m.edge_dropout_probability = 0.6;
   m.dropout_probability = 0.01;
   std::mt19937_64 rng(23);
@@ -134,7 +129,7 @@ TEST_CASE("render noise: silhouette-edge pixels go missing with the edge probabi
 }
 
 TEST_CASE("render noise: range limits invalidate too near and too far depths", "[render][noise]") {
-  NoiseModel m = quiet();
+  NoiseModel m = NoiseModel::none();
   m.min_range_m = 0.5;
   m.max_range_m = 4.0;
   DepthImageMetres clean(1, 5);

@@ -86,6 +86,13 @@ TEST_CASE("render rig: forward kinematics against hand-computed chains", "[rende
   const Eigen::Vector3d shoulder = p.col(rig.index("left_shoulder"));
   CHECK((p.col(rig.index("left_elbow")) - shoulder - Eigen::Vector3d(0, -0.30, 0)).norm() < 1e-12);
   CHECK((p.col(rig.index("left_wrist")) - shoulder - Eigen::Vector3d(0, -0.30, 0.25)).norm() < 1e-12);
+  // World frames compose the local rotations down the chain (eq. 6.1).
+  RigFrames f;
+  forward_kinematics(rig, pose, f);
+  const int s = rig.index("left_shoulder"), e = rig.index("left_elbow");
+  CHECK((f.rotation(e) - f.rotation(s) * local_rotation(pose, e).toRotationMatrix()).norm() < 1e-12);
+  CHECK((local_rotation(pose, e).toRotationMatrix() -
+         Eigen::AngleAxisd(M_PI / 2, -Eigen::Vector3d::UnitY()).toRotationMatrix()).norm() < 1e-12);
 }
 
 TEST_CASE("render rig: bone lengths and rigid motions are preserved by any pose", "[render][rig]") {

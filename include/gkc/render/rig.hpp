@@ -142,6 +142,12 @@ inline Eigen::Vector3d vector_from_rotation(const Eigen::Quaterniond& q) {
 
 }  // namespace internal
 
+/// Joint j's local rotation R_j of `pose` as a unit quaternion (for comparison with a
+/// quaternion skeleton).
+inline Eigen::Quaterniond local_rotation(const RigPose& pose, int j) {
+  return Eigen::Quaterniond(internal::rotation_from_vector(pose.rotations.col(j)));
+}
+
 /// Forward kinematics (eq. 6.1 with axis-angle R_j): fills `out` with every joint's world frame.
 /// Throws std::invalid_argument unless pose.rotations is 3 × rig.size() and finite.
 inline void forward_kinematics(const BodyRig& rig, const RigPose& pose, RigFrames& out) {
