@@ -3,7 +3,9 @@
 #include <benchmark/benchmark.h>
 
 #include <gkc/gp/local_learning.hpp>
+#include <gkc/gp/manifold_prior.hpp>
 #include <gkc/gp/model.hpp>
+#include <gkc/manifold/structures.hpp>
 
 #include <random>
 
@@ -70,23 +72,19 @@ void BM_cholesky_inverse_ref(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 
-// One LL-GPDM local step (eqs. 4.9-4.10) on a patch of M points of an N = 1800 model.
+// One LL-GPDM local step (eqs. 4.9-4.10) on a patch of M points of an N = 1800 model whose
+// topology prior and patches come from gkc::manifold: a 60-pose × 30-gait torus (eq. 3.5).
 void BM_local_step(benchmark::State& state) {
   const Eigen::Index patch_size = state.range(0), n = 1800;
   auto m = bench_model(n, gkc::gp::Dynamics::gpdm);
-  std::vector<Eigen::Triplet<double>> t;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    t.emplace_back(int(i), int((i + 1) % n), 0.5);
-    t.emplace_back(int(i), int((i + n - 1) % n), 0.5);
-  }
-  Eigen::SparseMatrix<double> w(n, n);
-  w.setFromTriplets(t.begin(), t.end());
-  m.topology = gkc::gp::make_topology_prior(std::vector<Eigen::SparseMatrix<double>>(3, w), 1.0);
-  // a patch spanning several cycles: 4 runs of M/4 consecutive frames, one per nearby cycle
-  std::vector<Eigen::Index> patch;
-  for (Eigen::Index r = 0; r < 4; ++r)
-    for (Eigen::Index k = 0; k < patch_size / 4; ++k) patch.push_back(r * 60 + 10 + k);
-  while (Eigen::Index(patch.size()) < patch_size) patch.push_back(300 + Eigen::Index(patch.size()));
+  const auto torus = gkc::make_structure<double>(gkc::torus_options(60, 30));
+  m.x = torus.coordinates;
+  m.topology = gkc::gp::topology_prior_from(
+      gkc::topology_lle_weights(torus.coordinates, gkc::topology_neighbours(torus)), 1.0);
+  gkc::LocalNeighbourhoodOptions lo;
+  lo.size = patch_size;
+  const gkc::NeighbourMatrix hoods = gkc::local_neighbourhoods(torus, lo);
+  std::vector<Eigen::Index> patch(hoods.col(700).data(), hoods.col(700).data() + hoods.rows());
   std::sort(patch.begin(), patch.end());
   gkc::gp::LocalWorkspace<double> ws;
   for (auto _ : state) {

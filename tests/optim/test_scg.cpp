@@ -5,17 +5,25 @@
 
 namespace {
 
+// f(x) = Σ_i cosh(x_i − c_i) + ½ Σ_i (x_i − c_i)²(x_{i+1} − c_{i+1})²: convex in each
+// coordinate, non-quadratic, minimum n at x = c with c_i = i/2.
 template <class Scalar>
-struct Rosenbrock {
+struct CoshCoupled {
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   Scalar operator()(const Vector& x, Vector& g) const {
+    const Eigen::Index n = x.size();
+    Vector u(n);
+    for (Eigen::Index i = 0; i < n; ++i) u[i] = x[i] - Scalar(0.5) * Scalar(i);
     Scalar f = 0;
-    g.setZero(x.size());
-    for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
-      const Scalar a = x[i + 1] - x[i] * x[i], b = Scalar(1) - x[i];
-      f += Scalar(100) * a * a + b * b;
-      g[i] += Scalar(-400) * a * x[i] - Scalar(2) * b;
-      g[i + 1] += Scalar(200) * a;
+    g.setZero(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      f += std::cosh(u[i]);
+      g[i] += std::sinh(u[i]);
+      if (i + 1 < n) {
+        f += Scalar(0.5) * u[i] * u[i] * u[i + 1] * u[i + 1];
+        g[i] += u[i] * u[i + 1] * u[i + 1];
+        g[i + 1] += u[i] * u[i] * u[i + 1];
+      }
     }
     return f;
   }
@@ -40,16 +48,18 @@ TEST_CASE("minimize_scg solves a quadratic to high accuracy", "[optim][scg]") {
   CHECK((r.x - a.ldlt().solve(b)).norm() < 1e-6);
 }
 
-TEMPLATE_TEST_CASE("minimize_scg converges on Rosenbrock", "[optim][scg]", float, double) {
+TEMPLATE_TEST_CASE("minimize_scg converges on a non-quadratic convex function", "[optim][scg]", float, double) {
   gkc::optim::ScgOptions o;
   o.max_iterations = 5000;
   o.x_tolerance = 1e-10;
   o.f_tolerance = 1e-14;
   using V = Eigen::Matrix<TestType, Eigen::Dynamic, 1>;
-  const V x0 = V::Constant(4, TestType(-1.2));
-  const auto r = gkc::optim::minimize_scg(Rosenbrock<TestType>{}, x0, o);
+  const V x0 = V::Constant(5, TestType(-1.5));
+  const auto r = gkc::optim::minimize_scg(CoshCoupled<TestType>{}, x0, o);
   INFO(gkc::optim::to_string(r.status) << " after " << r.iterations << " value " << r.value);
-  CHECK((r.x.array() - TestType(1)).abs().maxCoeff() < TestType(sizeof(TestType) == 8 ? 1e-4 : 1e-2));
+  const V c = V::LinSpaced(5, TestType(0), TestType(2));
+  CHECK((r.x - c).cwiseAbs().maxCoeff() < TestType(sizeof(TestType) == 8 ? 1e-5 : 2e-2));
+  CHECK(double(r.value) == Approx(5.0).epsilon(1e-5));
   CHECK(r.evaluations >= r.iterations);
 }
 
