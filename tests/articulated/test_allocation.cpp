@@ -1,6 +1,7 @@
 // Counts heap allocations in the hot path: after a warm-up call, repeated forward kinematics,
 // posing and AGKC value+gradient calls must not allocate beyond what the kernel-correlation core
 // itself does on the same sets (measured here too, so that this test isolates this module).
+#if !defined(__SANITIZE_ADDRESS__)
 #include <catch2/catch.hpp>
 
 #include <atomic>
@@ -16,18 +17,9 @@ std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
 
-// Eigen allocates with malloc, not operator new, so count at the malloc level (glibc lets a
-// program interpose malloc/calloc/realloc and forward to __libc_*; free stays glibc's). Under
-// AddressSanitizer, which owns malloc, only operator new is counted.
-#if defined(__SANITIZE_ADDRESS__)
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#else
+// Eigen allocates with malloc, not operator new, so count at the malloc level: glibc lets a
+// program interpose malloc/calloc/realloc and forward to __libc_* (free stays glibc's). Under
+// AddressSanitizer, which owns malloc, this file compiles to nothing.
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -45,7 +37,6 @@ void* realloc(void* p, std::size_t n) {
   return __libc_realloc(p, n);
 }
 }
-#endif
 
 namespace {
 template <class F>
@@ -95,3 +86,4 @@ TEST_CASE("forward/backward kinematics, posing and AGKC do not allocate once war
   INFO("kernel-correlation core allocates " << core << " times per call");
   CHECK(agkc == core);
 }
+#endif  // !__SANITIZE_ADDRESS__
