@@ -399,18 +399,15 @@ Scalar iso_iso(const IsotropicSet<Scalar, Dim>& a, const PaddedObservations<Scal
   return total;
 }
 
-/// Calls f(integral_constant<bool, x>...) for three run-time flags: the hot loops are compiled
-/// once per combination, so a value-only call carries no gradient registers.
+/// Calls f(cut, grad, shape) with integral_constant<bool> arguments for the run-time flags, so
+/// the hot loops are compiled once per combination and a value-only call carries no gradient
+/// registers. A shape gradient implies a mean gradient: 2 × 3 instantiations, not 8.
 template <class F>
-auto dispatch3(bool x, bool y, bool z, F&& f) {
+auto dispatch_modes(bool cut, bool grad, bool shape, F&& f) {
   using T = std::true_type;
   using N = std::false_type;
-  if (x) {
-    if (y) return z ? f(T{}, T{}, T{}) : f(T{}, T{}, N{});
-    return z ? f(T{}, N{}, T{}) : f(T{}, N{}, N{});
-  }
-  if (y) return z ? f(N{}, T{}, T{}) : f(N{}, T{}, N{});
-  return z ? f(N{}, N{}, T{}) : f(N{}, N{}, N{});
+  if (cut) return shape ? f(T{}, T{}, T{}) : grad ? f(T{}, T{}, N{}) : f(T{}, N{}, N{});
+  return shape ? f(N{}, T{}, T{}) : grad ? f(N{}, T{}, N{}) : f(N{}, N{}, N{});
 }
 
 /// Anisotropic × anisotropic in 3-D: S = Σ_a + Σ_b per pair through its cofactor matrix.
@@ -513,7 +510,7 @@ Scalar correlation(const AnisotropicSet<Scalar, Dim>& a, const IsotropicSet<Scal
     return internal::generic_sets(a, b, options.cutoff_exponent, J_kc_means);
   } else {
     ws.iso.assign(b);
-    return internal::dispatch3(std::isfinite(options.cutoff_exponent), J_kc_means || J_kc_covariances,
+    return internal::dispatch_modes(std::isfinite(options.cutoff_exponent), J_kc_means || J_kc_covariances,
                                J_kc_covariances != nullptr, [&](auto cut, auto grad, auto cov) {
                                  return internal::aniso_iso<decltype(cut)::value, decltype(grad)::value,
                                                             decltype(cov)::value>(
@@ -539,7 +536,7 @@ Scalar correlation(const IsotropicSet<Scalar, Dim>& a, const IsotropicSet<Scalar
     return internal::generic_sets(a, b, options.cutoff_exponent, J_kc_means);
   } else {
     ws.iso.assign(b);
-    return internal::dispatch3(std::isfinite(options.cutoff_exponent), J_kc_means || J_kc_variances,
+    return internal::dispatch_modes(std::isfinite(options.cutoff_exponent), J_kc_means || J_kc_variances,
                                J_kc_variances != nullptr, [&](auto cut, auto grad, auto var) {
                                  return internal::iso_iso<decltype(cut)::value, decltype(grad)::value,
                                                           decltype(var)::value>(
