@@ -74,6 +74,28 @@ TEST_CASE("local learning is deterministic for a seed and lowers the full object
   CHECK(after < before);
 }
 
+TEST_CASE("multi-threaded local learning on non-overlapping patches is deterministic and lowers the objective",
+          "[gp][local]") {
+  const auto start = ring_model();
+  const auto hoods = ring_neighbourhoods(40, 3);
+  gkc::gp::LocalLearningOptions o;
+  o.iterations = 300;
+  o.latent_step = 2e-3;
+  o.hyper_step = 2e-4;
+  o.threads = 2;
+  auto a = start, b = start;
+  const auto ra = gkc::gp::learn_local(a, hoods, o);
+  gkc::gp::learn_local(b, hoods, o);
+  CHECK(ra.steps == 300);
+  CHECK(a.x == b.x);
+  CHECK(gkc::gp::parameters(a.kernel_x) == gkc::gp::parameters(b.kernel_x));
+  gkc::gp::ModelWorkspace<double> ws;
+  auto* none = static_cast<gkc::gp::ModelGradient<double>*>(nullptr);
+  CHECK(gkc::gp::model_objective(a, ws, none) < gkc::gp::model_objective(start, ws, none));
+  o.threads = 0;
+  CHECK_THROWS_WITH(gkc::gp::learn_local(a, hoods, o), Catch::Contains("threads"));
+}
+
 TEST_CASE("local learning rejects bad neighbourhoods and options", "[gp][local]") {
   auto m = ring_model(20);
   gkc::gp::Neighbourhoods bad = ring_neighbourhoods(20, 2);
