@@ -1,24 +1,36 @@
 // The many-pairs correlation allocates nothing once its workspace and outputs have grown.
+// Eigen allocates with malloc, not operator new, so this counts at the malloc level: glibc lets a
+// program interpose malloc/calloc/realloc and forward to __libc_*. Under AddressSanitizer, which
+// owns malloc, the file compiles to nothing.
+#if !defined(__SANITIZE_ADDRESS__)
 #include <catch2/catch.hpp>
 #include <gkc/core.hpp>
 
 #include <atomic>
 #include <cstdlib>
-#include <new>
 #include <random>
 
 namespace {
 std::atomic<long> g_allocations{0};
 }
 
-// Counting global operator new for this test binary (delegates to malloc).
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void* calloc(std::size_t n, std::size_t m) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, m);
+}
+void* realloc(void* p, std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, n);
+}
+}
 
 TEMPLATE_TEST_CASE("repeated correlation calls do not allocate", "[core][set][allocation]", float, double) {
   using S = TestType;
@@ -59,3 +71,4 @@ TEMPLATE_TEST_CASE("repeated correlation calls do not allocate", "[core][set][al
   CHECK(after - before == 0);
   CHECK(sum > 0);
 }
+#endif

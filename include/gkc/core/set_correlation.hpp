@@ -96,7 +96,10 @@ struct PaddedObservations {
     }
     variances.head(size) = obs.variances;
     variances.segment(size, padded - size).setOnes();
-    factors.head(size) = obs.weights * half_power(Eigen::Array<Scalar, 1, Eigen::Dynamic>(obs.variances), n);
+    // v_j σ_j^n, evaluated in place (no temporary array): √σ² once if n is odd, then σ² ⌊n/2⌋ times.
+    if (n % 2) factors.head(size) = obs.weights * obs.variances.sqrt();
+    else factors.head(size) = obs.weights;
+    for (int k = 0; k < n / 2; ++k) factors.head(size) *= obs.variances;
     factors.segment(size, padded - size).setZero();
     for (Eigen::Index c = 0; c < chunks; ++c) {
       const Eigen::Index begin = c * kChunk, len = std::min(kChunk, size - begin);
