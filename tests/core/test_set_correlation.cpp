@@ -131,6 +131,17 @@ TEMPLATE_TEST_CASE("collection mean and shape gradients match central difference
   Eigen::VectorXd an(3 * a.size());
   for (Eigen::Index i = 0; i < a.size(); ++i) an.segment<3>(3 * i) = J.col(i).template cast<double>();
   CHECK(gkc::testing::relative_error(an, fd) < Tolerance<S>::gradient);
+  // An invisible kernel (weight 0) has zero gradients, also after a call in which it was visible.
+  {
+    auto hidden = a;
+    hidden.weights[2] = 0;
+    gkc::MeansMatrix<S, 3> Jh = J;
+    std::vector<Eigen::Matrix<S, 3, 3>> JCh = JC;
+    gkc::correlation(hidden, b, ws, {}, &Jh, &JCh);
+    CHECK(Jh.col(2).isZero());
+    CHECK(JCh[2].isZero());
+    CHECK(Jh.col(1) == J.col(1));
+  }
 
   // ∂KC/∂Σ_i: FD over the 6 distinct entries of each covariance.
   for (Eigen::Index i = 0; i < a.size(); ++i) {

@@ -502,12 +502,12 @@ Scalar correlation(const AnisotropicSet<Scalar, Dim>& a, const IsotropicSet<Scal
   internal::check_sets(a, b);
   options.validate();
   internal::prepare_gradient(J_kc_means, a.dim(), a.size());
-  if (J_kc_covariances) J_kc_covariances->resize(std::size_t(a.size()));
-  if (a.empty() || b.empty()) {
-    if (J_kc_covariances)
-      for (auto& m : *J_kc_covariances) m.setZero(a.dim(), a.dim());
-    return Scalar(0);
+  if (J_kc_covariances) {
+    // Zeroed every call: kernels with weight 0 are skipped and must not keep a stale gradient.
+    J_kc_covariances->resize(std::size_t(a.size()));
+    for (auto& m : *J_kc_covariances) m.setZero(a.dim(), a.dim());
   }
+  if (a.empty() || b.empty()) return Scalar(0);
   if constexpr (Dim == Eigen::Dynamic) {
     if (J_kc_covariances) throw std::invalid_argument("correlation: covariance gradient needs a fixed Dim");
     return internal::generic_sets(a, b, options.cutoff_exponent, J_kc_means);
