@@ -1,4 +1,5 @@
 find_package(Catch2 2.13 REQUIRED)
+option(GKC_UNITY_TESTS "Compile each module's tests as one translation unit" ON)
 include(Catch)
 
 # One Catch2 main, compiled once.
@@ -19,6 +20,9 @@ foreach(module IN LISTS gkc_test_modules)
   set(target gkc_test_${module})
   add_executable(${target} ${sources} $<TARGET_OBJECTS:gkc_catch_main>)
   target_link_libraries(${target} PRIVATE gkc::gkc gkc::io Catch2::Catch2 gkc_dev_flags)
+  # One translation unit per module: the Eigen/Catch2 headers and their template instantiations
+  # are compiled once per module instead of once per file, roughly halving CI build time.
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ${GKC_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 0)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
     GKC_DEFAULT_DATA_DIR="${GKC_DEFAULT_DATA_DIR}"

@@ -11,7 +11,7 @@
 using V3 = Eigen::Vector3d;
 
 namespace {
-const char* kArm = R"(
+const char* kArmFk = R"(
 root  pelvis     -          0 0 1.0
 ball  shoulder_l pelvis     0.2 0 0.4
 hinge elbow_l    shoulder_l 0.3 0 0     0 0 1
@@ -20,7 +20,7 @@ fixed hand_l     elbow_l    0.25 0 0
 }
 
 TEST_CASE("forward kinematics against hand-computed poses", "[skeleton][fk]") {
-  const gkc::Skeletond s = gkc::skeleton_from_string(kArm);
+  const gkc::Skeletond s = gkc::skeleton_from_string(kArmFk);
   const double half_pi = std::acos(0.0);
   gkc::PoseVector<double> theta = gkc::rest_pose(s);
 
@@ -65,7 +65,7 @@ TEST_CASE("forward kinematics against hand-computed poses", "[skeleton][fk]") {
 }
 
 TEST_CASE("forward kinematics rejects a malformed pose", "[skeleton][fk]") {
-  const gkc::Skeletond s = gkc::skeleton_from_string(kArm);
+  const gkc::Skeletond s = gkc::skeleton_from_string(kArmFk);
   gkc::KinematicState<double> st;
   CHECK_THROWS_WITH(gkc::forward_kinematics(s, Eigen::VectorXd::Zero(5), st), Catch::Contains("5 entries"));
   gkc::PoseVector<double> theta = gkc::rest_pose(s);
