@@ -32,8 +32,9 @@ struct CorrelationOptions {
   /// Pairs whose exponent ½ dᵀ(Σ_a+Σ_b)⁻¹d exceeds this bound contribute nothing. Default ∞:
   /// exact. With a finite bound c each skipped pair is smaller than coef_ij·e^{−c}, so
   /// |KC_cut − KC| ≤ e^{−c} Σ_ij |w_i v_j| coef_ij, where coef_ij = K at zero distance
-  /// (c = 10 → ≤ 4.5e-5 of that sum; c = 20 → 2e-9). Whole chunks of observations are skipped
-  /// when their bounding box is beyond the bound, which is where the time is saved.
+  /// (c = 10 → ≤ 4.5e-5 of that sum; c = 20 → 2e-9). Against isotropic observations whole
+  /// chunks are skipped when their bounding box is beyond the bound, which is where the time is
+  /// saved; against anisotropic observations pairs are only masked (same value, no speed-up).
   Scalar cutoff_exponent = std::numeric_limits<Scalar>::infinity();
 
   void validate() const {
@@ -569,7 +570,8 @@ Scalar correlation(const AnisotropicSet<Scalar, Dim>& a, const AnisotropicSet<Sc
 }
 
 /// A SoG template against a GSoG observation: each isotropic template kernel is treated as
-/// Σ = σ²I on the aniso–aniso path (exact, eq. 5.4 degenerates to 5.2).
+/// Σ = σ²I on the aniso–aniso path (exact, eq. 5.4 degenerates to 5.2). Converts the template
+/// per call (allocates): not meant for an optimiser's inner loop — keep an AnisotropicSet instead.
 template <class Scalar, int Dim>
 Scalar correlation(const IsotropicSet<Scalar, Dim>& a, const AnisotropicSet<Scalar, Dim>& b,
                    CorrelationWorkspace<Scalar, Dim>& ws, const CorrelationOptions<Scalar>& options = {},
