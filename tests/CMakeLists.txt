@@ -41,3 +41,10 @@ add_test(NAME install:consumer_builds
     -DGKC_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+add_test(NAME install:add_subdirectory_builds
+  COMMAND ${CMAKE_COMMAND}
+    -DGKC_MODE=subdirectory
+    -DGKC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DGKC_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/subdirectory_consumer
+    -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
