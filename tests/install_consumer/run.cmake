@@ -1,42 +1,26 @@
-# Installs the gkc build tree into a scratch prefix and builds a consumer against it, or (with
-# -DGKC_MODE=subdirectory) builds a consumer that pulls gkc in with add_subdirectory().
-set(prefix ${GKC_WORK_DIR}/prefix)
+# Builds and runs a tiny consumer of gkc: against the build tree installed into a scratch prefix
+# (default), or pulling gkc in with add_subdirectory() (-DGKC_MODE=subdirectory).
 file(REMOVE_RECURSE ${GKC_WORK_DIR})
+
+function(run_step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc})")
+  endif()
+endfunction()
+
 if(GKC_MODE STREQUAL "subdirectory")
-  execute_process(COMMAND ${CMAKE_COMMAND} -S ${GKC_SOURCE_DIR}/tests/install_consumer/subdirectory
-                          -B ${GKC_WORK_DIR}/build -DGKC_SOURCE_DIR=${GKC_SOURCE_DIR}
-                          -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
-                  RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "configuring the add_subdirectory consumer failed (${rc})")
-  endif()
-  execute_process(COMMAND ${CMAKE_COMMAND} --build ${GKC_WORK_DIR}/build RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "building the add_subdirectory consumer failed (${rc})")
-  endif()
-  execute_process(COMMAND ${GKC_WORK_DIR}/build/consumer RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "the add_subdirectory consumer ran but failed (${rc})")
-  endif()
-  return()
+  set(consumer_source ${GKC_SOURCE_DIR}/tests/install_consumer/subdirectory)
+  set(consumer_args -DGKC_SOURCE_DIR=${GKC_SOURCE_DIR})
+else()
+  set(prefix ${GKC_WORK_DIR}/prefix)
+  run_step("cmake --install into ${prefix}" ${CMAKE_COMMAND} --install ${GKC_BUILD_DIR} --prefix ${prefix})
+  set(consumer_source ${GKC_SOURCE_DIR}/tests/install_consumer)
+  set(consumer_args -DCMAKE_PREFIX_PATH=${prefix})
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --install ${GKC_BUILD_DIR} --prefix ${prefix}
-                RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "cmake --install failed (${rc})")
-endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${GKC_SOURCE_DIR}/tests/install_consumer
-                        -B ${GKC_WORK_DIR}/build -DCMAKE_PREFIX_PATH=${prefix}
-                        -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
-                RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "configuring the consumer against ${prefix} failed (${rc})")
-endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${GKC_WORK_DIR}/build RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "building the consumer failed (${rc})")
-endif()
-execute_process(COMMAND ${GKC_WORK_DIR}/build/consumer RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "the consumer ran but failed (${rc})")
-endif()
+
+run_step("configuring the ${GKC_MODE} consumer"
+         ${CMAKE_COMMAND} -S ${consumer_source} -B ${GKC_WORK_DIR}/build ${consumer_args}
+         -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER})
+run_step("building the ${GKC_MODE} consumer" ${CMAKE_COMMAND} --build ${GKC_WORK_DIR}/build)
+run_step("running the ${GKC_MODE} consumer" ${GKC_WORK_DIR}/build/consumer)
