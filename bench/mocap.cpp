@@ -91,6 +91,7 @@ void cycle_extraction_all_trials(benchmark::State& state) {
   }
   gkc::CycleDetectionOptions opt;
   opt.start = gkc::CycleStart::both;
+  opt.events = gkc::CycleEvents::all;  // heel-strike and mid-swing cycles
   std::int64_t frames = 0;
   for (const auto& t : trials) frames += t.first.cols();
   for (auto _ : state)
