@@ -1,5 +1,5 @@
 /// @file
-/// Umbrella for motion data: mocap skeleton, forward kinematics, gait vectors, cycles, diversification, walker.
+/// Umbrella for motion data: mocap skeleton, forward kinematics, gait vectors, cycles, diversification, walker, articulated bridge.
 #pragma once
 
 #include <gkc/mocap/cmu.hpp>
@@ -9,4 +9,5 @@
 #include <gkc/mocap/gait.hpp>
 #include <gkc/mocap/skeleton.hpp>
 #include <gkc/mocap/stick_figure.hpp>
+#include <gkc/mocap/to_articulated.hpp>
 #include <gkc/mocap/walker.hpp>
