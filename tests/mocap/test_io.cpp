@@ -42,16 +42,19 @@ Eigen::Matrix3d rot(char axis, double deg) {
   return Eigen::AngleAxisd(deg * EIGEN_PI / 180.0, a).toRotationMatrix();
 }
 
-/// Checks that parsing throws MocapParseError whose message contains `needle` and names `line`.
+/// Checks that parsing throws MocapParseError for `file` at `line` (1-based) whose message starts
+/// with "file:line: " and contains `needle` (which names the field).
 template <class F>
-void require_parse_error(F&& f, const std::string& needle, int line) {
+void require_parse_error(F&& f, const std::string& file, const std::string& needle, int line) {
   try {
     f();
     FAIL("no exception; expected: " << needle);
   } catch (const gkc::MocapParseError& e) {
     INFO(e.what());
-    CHECK(std::string(e.what()).find(needle) != std::string::npos);
+    CHECK(e.file() == file);
     CHECK(e.line() == line);
+    CHECK(std::string(e.what()).rfind(file + ":" + std::to_string(line) + ": ", 0) == 0);
+    CHECK(std::string(e.what()).find(needle) != std::string::npos);
   }
 }
 
@@ -320,18 +323,16 @@ TEST_CASE("malformed ASF files name file, line and field", "[mocap][io][errors]"
     s.replace(s.find(from), from.size(), to);
     return s;
   };
-  require_parse_error([&] { gkc::parse_asf(ok.substr(0, ok.find("  end\n:hier")), "t.asf"); }, "truncated (no 'end')", 21);
-  require_parse_error([&] { gkc::parse_asf(ok.substr(0, ok.find(":hierarchy")), "t.asf"); }, "missing :hierarchy", 22);
-  require_parse_error([&] { gkc::parse_asf(with("dof rx rz", "dof rx qq"), "t.asf"); }, "unsupported degree of freedom 'qq'", 19);
-  require_parse_error([&] { gkc::parse_asf(with("direction 0 1 0", "direction 0 nan 0"), "t.asf"); }, "direction.y: non-finite", 16);
-  require_parse_error([&] { gkc::parse_asf(with("length 2", "length 2x"), "t.asf"); }, "length: '2x' is not a number", 17);
-  require_parse_error([&] { gkc::parse_asf(with("root a", "root b"), "t.asf"); }, "hierarchy: unknown bone 'b'", 23);
-  require_parse_error([&] { gkc::parse_asf(with("           (-20 20)\n", ""), "t.asf"); }, "1 limits for 2 dofs", 21);
-  try {
-    gkc::parse_asf(with("length 2", "length 2x"), "t.asf");
-  } catch (const gkc::MocapParseError& e) {
-    CHECK(std::string(e.what()).rfind("t.asf:17:", 0) == 0);
-  }
+  require_parse_error([&] { gkc::parse_asf(ok.substr(0, ok.find("  end\n:hier")), "t.asf"); }, "t.asf", "truncated (no 'end')", 21);
+  require_parse_error([&] { gkc::parse_asf(ok.substr(0, ok.find(":hierarchy")), "t.asf"); }, "t.asf", "missing :hierarchy", 22);
+  require_parse_error([&] { gkc::parse_asf(with("dof rx rz", "dof rx qq"), "t.asf"); }, "t.asf", "unsupported degree of freedom 'qq'", 19);
+  require_parse_error([&] { gkc::parse_asf(with("direction 0 1 0", "direction 0 nan 0"), "t.asf"); }, "t.asf", "direction.y: non-finite", 16);
+  require_parse_error([&] { gkc::parse_asf(with("length 2", "length 2x"), "t.asf"); }, "t.asf", "length: '2x' is not a number", 17);
+  require_parse_error([&] { gkc::parse_asf(with("root a", "root b"), "t.asf"); }, "t.asf", "hierarchy: unknown bone 'b'", 23);
+  require_parse_error([&] { gkc::parse_asf(with("           (-20 20)\n", ""), "t.asf"); }, "t.asf", "1 limits for 2 dofs", 21);
+  require_parse_error([&] { gkc::parse_asf(with("angle deg", "angle grad"), "t.asf"); }, "t.asf", "units.angle: 'grad' is neither deg nor rad", 6);
+  require_parse_error([&] { gkc::parse_asf(with("position 0 0 0", "position 0 nan 0"), "t.asf"); }, "t.asf", "root.position.y: non-finite value 'nan'", 10);
+  CHECK_THROWS_WITH(gkc::read_asf("/nonexistent/x.asf"), Catch::Contains("/nonexistent/x.asf: cannot open file"));
 }
 
 TEST_CASE("malformed AMC files name file, line and field", "[mocap][io][errors]") {
@@ -340,14 +341,14 @@ TEST_CASE("malformed AMC files name file, line and field", "[mocap][io][errors]"
   const auto m = gkc::parse_amc(ok, s);
   REQUIRE(m.frames() == 2);
   CHECK(m.channels(7, 1) == 10);
-  require_parse_error([&] { gkc::parse_amc(ok + "3\nroot 1 2 3 4 5 6\n", s, "t.amc"); }, "bone 'a' missing", 10);
-  require_parse_error([&] { gkc::parse_amc(ok + "3\nb 1\n", s, "t.amc"); }, "unknown bone 'b'", 10);
-  require_parse_error([&] { gkc::parse_amc(ok + "3\na 1\n", s, "t.amc"); }, "1 values, the skeleton has 2 channels", 10);
-  require_parse_error([&] { gkc::parse_amc(ok + "3\na 1 nan\n", s, "t.amc"); }, "a.rz: non-finite", 10);
-  require_parse_error([&] { gkc::parse_amc(ok + "3\na 1 zz\n", s, "t.amc"); }, "a.rz: 'zz' is not a number", 10);
-  require_parse_error([&] { gkc::parse_amc(ok + "2\n", s, "t.amc"); }, "does not increase", 9);
-  require_parse_error([&] { gkc::parse_amc(ok + "3\na 1 2\na 1 2\n", s, "t.amc"); }, "repeated", 11);
-  require_parse_error([&] { gkc::parse_amc(":DEGREES\n", s, "t.amc"); }, "no frames", 1);
+  require_parse_error([&] { gkc::parse_amc(ok + "3\nroot 1 2 3 4 5 6\n", s, "t.amc"); }, "t.amc", "bone 'a' missing", 10);
+  require_parse_error([&] { gkc::parse_amc(ok + "3\nb 1\n", s, "t.amc"); }, "t.amc", "unknown bone 'b'", 10);
+  require_parse_error([&] { gkc::parse_amc(ok + "3\na 1\n", s, "t.amc"); }, "t.amc", "1 values, the skeleton has 2 channels", 10);
+  require_parse_error([&] { gkc::parse_amc(ok + "3\na 1 nan\n", s, "t.amc"); }, "t.amc", "a.rz: non-finite", 10);
+  require_parse_error([&] { gkc::parse_amc(ok + "3\na 1 zz\n", s, "t.amc"); }, "t.amc", "a.rz: 'zz' is not a number", 10);
+  require_parse_error([&] { gkc::parse_amc(ok + "2\n", s, "t.amc"); }, "t.amc", "does not increase", 9);
+  require_parse_error([&] { gkc::parse_amc(ok + "3\na 1 2\na 1 2\n", s, "t.amc"); }, "t.amc", "repeated", 11);
+  require_parse_error([&] { gkc::parse_amc(":DEGREES\n", s, "t.amc"); }, "t.amc", "no frames", 1);
 }
 
 TEST_CASE("malformed BVH files name file, line and field", "[mocap][io][errors]") {
@@ -363,25 +364,32 @@ TEST_CASE("malformed BVH files name file, line and field", "[mocap][io][errors]"
     s.replace(s.find(from), from.size(), to);
     return s;
   };
-  require_parse_error([&] { gkc::parse_bvh(with("30 1 2 3\n0", "30 1 2\n0"), "t.bvh"); }, "8 values, the hierarchy has 9 channels", 19);
-  require_parse_error([&] { gkc::parse_bvh(with("30 1 2 3\n0", "30 1 nan 3\n0"), "t.bvh"); }, "non-finite", 19);
+  require_parse_error([&] { gkc::parse_bvh(with("30 1 2 3\n0", "30 1 2\n0"), "t.bvh"); }, "t.bvh", "8 values, the hierarchy has 9 channels", 19);
+  require_parse_error([&] { gkc::parse_bvh(with("30 1 2 3\n0", "30 1 nan 3\n0"), "t.bvh"); }, "t.bvh", "frame 1 value 8 (Leg.Xrotation): non-finite value 'nan'", 19);
   require_parse_error([&] { gkc::parse_bvh(with("CHANNELS 3 Zrotation Xrotation Yrotation", "CHANNELS 3 Zrotation Xrotation"), "t.bvh"); },
-                      "3 channels declared, 2 listed", 10);
+                      "t.bvh", "Leg.CHANNELS: 3 channels declared, 2 listed", 10);
   require_parse_error([&] { gkc::parse_bvh(with("CHANNELS 3 Zrotation Xrotation Yrotation", "CHANNELS 2 Zrotation Xrotation Yrotation"), "t.bvh"); },
-                      "more channel names than the declared 2", 9);
-  require_parse_error([&] { gkc::parse_bvh(with("Yrotation\n    End", "Wrotation\n    End"), "t.bvh"); }, "unknown channel 'Wrotation'", 9);
-  require_parse_error([&] { gkc::parse_bvh(with("Frames: 2", "Frames: 3"), "t.bvh"); }, "truncated MOTION: 2 of 3 frames", 20);
-  require_parse_error([&] { gkc::parse_bvh(hier.substr(0, hier.find("    End Site")), "t.bvh"); }, "truncated HIERARCHY", 9);
-  require_parse_error([&] { gkc::parse_bvh(hier, "t.bvh"); }, "missing MOTION", 15);
-  require_parse_error([&] { gkc::parse_bvh(with("OFFSET 0 -1 0\n    CH", "OFFSET 0 x 0\n    CH"), "t.bvh"); }, "Leg.OFFSET: 'x' is not a number", 8);
+                      "t.bvh", "Leg.CHANNELS: more channel names than the declared 2", 9);
+  require_parse_error([&] { gkc::parse_bvh(with("Yrotation\n    End", "Wrotation\n    End"), "t.bvh"); }, "t.bvh", "unknown channel 'Wrotation'", 9);
+  require_parse_error([&] { gkc::parse_bvh(with("Frames: 2", "Frames: 3"), "t.bvh"); }, "t.bvh", "truncated MOTION: 2 of 3 frames", 20);
+  require_parse_error([&] { gkc::parse_bvh(hier.substr(0, hier.find("    End Site")), "t.bvh"); }, "t.bvh", "truncated HIERARCHY", 9);
+  require_parse_error([&] { gkc::parse_bvh(hier, "t.bvh"); }, "t.bvh", "missing MOTION", 15);
+  require_parse_error([&] { gkc::parse_bvh(with("OFFSET 0 -1 0\n    CH", "OFFSET 0 x 0\n    CH"), "t.bvh"); }, "t.bvh", "Leg.OFFSET: 'x' is not a number", 8);
+  require_parse_error([&] { gkc::parse_bvh(with("Frames: 2", "Frames: two"), "t.bvh"); }, "t.bvh", "Frames: 'two' is not a number", 17);
+  require_parse_error([&] { gkc::parse_bvh(with("Frame Time: 0.01", "Frame Time: 0"), "t.bvh"); }, "t.bvh", "Frame Time: must be positive", 18);
+  require_parse_error([&] { gkc::parse_bvh(with("20 30 1 2 3\n0 1 0 10", "20 30 1 2 3\n0 1 0 inf"), "t.bvh"); }, "t.bvh",
+                      "frame 2 value 4 (Hips.Zrotation): non-finite value 'inf'", 20);
+  CHECK_THROWS_WITH(gkc::read_bvh("/nonexistent/x.bvh"), Catch::Contains("/nonexistent/x.bvh: cannot open file"));
+  // Joint names that are neither CMU nor cgspeed names: the gait mapping names the missing bone.
+  CHECK_THROWS_WITH(gkc::map_bvh_to_cmu(d.skeleton), Catch::Contains("no joint for CMU bone"));
 }
 
 TEST_CASE("malformed channel CSV files name file, line and column", "[mocap][io][errors]") {
   const auto s = gkc::parse_asf(kMiniAsf);
   const std::string head = "root.tx,root.ty,root.tz,root.rx,root.ry,root.rz,a.rx,a.rz\n";
   CHECK(gkc::parse_channel_csv(head + "1,2,3,4,5,6,7,8\n", s, 1.0 / 30).channels(7, 0) == 8);
-  require_parse_error([&] { gkc::parse_channel_csv(head + "1,2,3,4,5,6,7\n", s, 1.0 / 30, "t.csv"); }, "7 fields, the header has 8", 2);
-  require_parse_error([&] { gkc::parse_channel_csv(head + "1,2,3,4,5,6,7,nan\n", s, 1.0 / 30, "t.csv"); }, "column 8: non-finite", 2);
-  require_parse_error([&] { gkc::parse_channel_csv("root.tx,b.rx\n1,2\n", s, 1.0 / 30, "t.csv"); }, "column 2: unknown bone 'b'", 1);
-  require_parse_error([&] { gkc::parse_channel_csv("root.tx,root.ty\n1,2\n", s, 1.0 / 30, "t.csv"); }, "no column for channel 'root.tz'", 1);
+  require_parse_error([&] { gkc::parse_channel_csv(head + "1,2,3,4,5,6,7\n", s, 1.0 / 30, "t.csv"); }, "t.csv", "7 fields, the header has 8", 2);
+  require_parse_error([&] { gkc::parse_channel_csv(head + "1,2,3,4,5,6,7,nan\n", s, 1.0 / 30, "t.csv"); }, "t.csv", "column 8: non-finite", 2);
+  require_parse_error([&] { gkc::parse_channel_csv("root.tx,b.rx\n1,2\n", s, 1.0 / 30, "t.csv"); }, "t.csv", "column 2: unknown bone 'b'", 1);
+  require_parse_error([&] { gkc::parse_channel_csv("root.tx,root.ty\n1,2\n", s, 1.0 / 30, "t.csv"); }, "t.csv", "no column for channel 'root.tz'", 1);
 }

@@ -92,7 +92,7 @@ inline MocapMotion parse_amc(const std::string& text, const MocapSkeleton& skele
     }
     double* dst = values.data() + static_cast<std::size_t>(frames - 1) * nch + start[j];
     for (int d = 0; d < k; ++d) {
-      const double v = t.number(i, w[1 + d], std::string(w[0]) + "." + channel_name(skeleton.channels[j][d]));
+      const double v = t.number_lazy(i, w[1 + d], [&] { return std::string(w[0]) + "." + channel_name(skeleton.channels[j][d]); });
       dst[d] = is_rotation(skeleton.channels[j][d]) ? v * angle_scale : v;
     }
   }

@@ -173,7 +173,16 @@ inline BvhData parse_bvh(const std::string& text, const std::string& file = "<bv
     if (static_cast<int>(w.size()) != nch)
       t.fail(i, "frame " + std::to_string(f + 1) + ": " + std::to_string(w.size()) + " values, the hierarchy has " +
                     std::to_string(nch) + " channels");
-    for (int r = 0; r < nch; ++r) d.motion.channels(r, f) = t.number(i, w[r], "frame " + std::to_string(f + 1) + " value " + std::to_string(r + 1));
+    for (int r = 0; r < nch; ++r)
+      d.motion.channels(r, f) = t.number_lazy(i, w[r], [&] {
+        // Name the joint and channel of value r (e.g. "frame 3 value 8 (Leg.Yrotation)").
+        const std::vector<int> start = d.skeleton.channel_starts();
+        int j = 0;
+        while (start[j + 1] <= r) ++j;
+        static const char* names[] = {"Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+        return "frame " + std::to_string(f + 1) + " value " + std::to_string(r + 1) + " (" + d.skeleton.names[j] + "." +
+               names[static_cast<int>(d.skeleton.channels[j][r - start[j]])] + ")";
+      });
   }
   for (; i < t.size(); ++i) {
     t.split(i, w);

@@ -90,7 +90,7 @@ inline MocapMotion parse_channel_csv(const std::string& text, const MocapSkeleto
       t.fail(i, std::to_string(w.size()) + " fields, the header has " + std::to_string(row_of_col.size()));
     values.resize(values.size() + col_of_row.size());
     double* dst = values.data() + static_cast<std::size_t>(frames) * col_of_row.size();
-    for (std::size_t c = 0; c < w.size(); ++c) dst[row_of_col[c]] = t.number(i, w[c], "column " + std::to_string(c + 1));
+    for (std::size_t c = 0; c < w.size(); ++c) dst[row_of_col[c]] = t.number_lazy(i, w[c], [&] { return "column " + std::to_string(c + 1); });
     ++frames;
   }
   if (frames == 0) t.fail(t.size() - 1, "no data rows");

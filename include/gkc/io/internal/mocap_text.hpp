@@ -85,15 +85,21 @@ class TextLines {
 
   /// A finite number from a token; errors name line i and `field`.
   double number(int i, std::string_view token, const std::string& field) const {
+    return number_lazy(i, token, [&] { return field; });
+  }
+  /// As number(), with the field name built by `field()` only when the token is bad (per-value
+  /// hot loops: no string is built for good values).
+  template <class FieldFn>
+  double number_lazy(int i, std::string_view token, FieldFn&& field) const {
     double v = 0;
     const char* b = token.data();
     const char* e = b + token.size();
     if (b != e && *b == '+') ++b;
     const auto r = std::from_chars(b, e, v);
     if (token.empty() || r.ptr != e || r.ec == std::errc::invalid_argument)
-      fail(i, field + ": '" + std::string(token) + "' is not a number");
+      fail(i, std::string(field()) + ": '" + std::string(token) + "' is not a number");
     if (r.ec == std::errc::result_out_of_range || !std::isfinite(v))
-      fail(i, field + ": non-finite value '" + std::string(token) + "'");
+      fail(i, std::string(field()) + ": non-finite value '" + std::string(token) + "'");
     return v;
   }
 
