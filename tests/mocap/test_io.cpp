@@ -209,7 +209,10 @@ TEST_CASE("ASF/AMC -> BVH (written and read back) -> positions equal the direct 
   const auto s = gkc::read_asf(asf.string());
   const auto m = gkc::read_amc(amc.string(), s);
   const Eigen::MatrixXd direct = gkc::joint_positions(s, m);
-  for (auto order : {std::array<int, 3>{2, 0, 1}, std::array<int, 3>{0, 1, 2}, std::array<int, 3>{2, 1, 0}}) {
+  // Every rotation-channel order BVH allows (ZXY is the default, ZYX the cgspeed files').
+  for (auto order : {std::array<int, 3>{2, 0, 1}, std::array<int, 3>{0, 1, 2}, std::array<int, 3>{2, 1, 0}, std::array<int, 3>{0, 2, 1},
+                     std::array<int, 3>{1, 0, 2}, std::array<int, 3>{1, 2, 0}}) {
+    INFO("order " << order[0] << order[1] << order[2]);
     const auto [bs, bm] = gkc::bvh_from_asf(s, m, {order});
     std::ostringstream out;
     gkc::write_bvh(out, bs, bm);
