@@ -1,5 +1,6 @@
-// Benchmarks of the GP latent variable models (issue 6): full NLL + gradient of GPLVM and GPDM,
-// the bare Cholesky + K⁻¹ reference on the same K, and one topology-aware local step.
+// Benchmarks of the GP latent variable models (issue 6): full NLL + gradient of GPLVM and GPDM
+// (latent dimension at run time, and fixed at compile time: gplvm/nll_grad_d3), the bare
+// Cholesky + K⁻¹ reference on the same K, and one topology-aware local step.
 #include <benchmark/benchmark.h>
 
 #include <gkc/gp/local_learning.hpp>
@@ -14,10 +15,11 @@ namespace {
 constexpr Eigen::Index kDataDim = 59, kLatentDim = 3;
 
 // A gait-like model: N frames of cycles on a 3-D latent curve, D = 59 smooth features + noise.
-gkc::gp::GpModel<double> bench_model(Eigen::Index n, gkc::gp::Dynamics dynamics) {
+template <class Model = gkc::gp::GpModel<double>>
+Model bench_model(Eigen::Index n, gkc::gp::Dynamics dynamics) {
   std::mt19937 gen(42);
   std::normal_distribution<double> n01;
-  gkc::gp::GpModel<double> m;
+  Model m;
   m.x.resize(n, kLatentDim);
   m.y.resize(n, kDataDim);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -38,9 +40,10 @@ gkc::gp::GpModel<double> bench_model(Eigen::Index n, gkc::gp::Dynamics dynamics)
   return m;
 }
 
+template <class Model = gkc::gp::GpModel<double>>
 void nll_grad(benchmark::State& state, gkc::gp::Dynamics dynamics) {
   const Eigen::Index n = state.range(0);
-  const auto m = bench_model(n, dynamics);
+  const auto m = bench_model<Model>(n, dynamics);
   gkc::gp::ModelWorkspace<double> ws;
   gkc::gp::ModelGradient<double> g;
   for (auto _ : state) {
@@ -54,6 +57,8 @@ void nll_grad(benchmark::State& state, gkc::gp::Dynamics dynamics) {
 
 void BM_gplvm_nll_grad(benchmark::State& state) { nll_grad(state, gkc::gp::Dynamics::none); }
 void BM_gpdm_nll_grad(benchmark::State& state) { nll_grad(state, gkc::gp::Dynamics::gpdm); }
+// The same GPLVM with the kernels' latent dimension fixed at compile time (fixed-size 3-vectors).
+void BM_gplvm_nll_grad_d3(benchmark::State& state) { nll_grad<gkc::gp::FixedGpModel<double, 3>>(state, gkc::gp::Dynamics::none); }
 
 // The reference: factorise the same K and form K⁻¹ (Eigen's LLT and solve against the identity).
 void BM_cholesky_inverse_ref(benchmark::State& state) {
@@ -97,6 +102,7 @@ void BM_local_step(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_gplvm_nll_grad)->Name("gplvm/nll_grad")->Arg(600)->Arg(1800)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_gplvm_nll_grad_d3)->Name("gplvm/nll_grad_d3")->Arg(600)->Arg(1800)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_cholesky_inverse_ref)->Name("gplvm/cholesky_inverse_ref")->Arg(600)->Arg(1800)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_local_step)->Name("gplvm/local_step")->Arg(120)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_gpdm_nll_grad)->Name("gpdm/nll_grad")->Arg(600)->Arg(1800)->Unit(benchmark::kMillisecond);

@@ -4,6 +4,7 @@
 #include <gkc/testing/tolerance.hpp>
 
 #include <random>
+#include <type_traits>
 
 namespace {
 
@@ -28,48 +29,74 @@ double objective(const Kernel& k, const Eigen::MatrixXd& x, const Eigen::MatrixX
   return (c.array() * km.array()).sum();
 }
 
-template <template <class> class... Parts>
+// Analytic ∂L/∂X and ∂L/∂θ of L(K) = Σ C ∘ K in scalar S for a SumKernel<S, Dim, Parts...>, as
+// one vector [vec(dX); dθ] in double.
+template <class S, int Dim, template <class, int> class... Parts>
+Eigen::VectorXd analytic_gradient(const Eigen::VectorXd& theta, const Eigen::MatrixXd& x, const Eigen::MatrixXd& c) {
+  const Eigen::Index n = x.rows(), d = x.cols();
+  gkc::gp::SumKernel<S, Dim, Parts...> k;
+  gkc::gp::set_parameters(k, theta);
+  const gkc::gp::Matrix<S> xs = x.cast<S>(), cs = c.cast<S>();
+  gkc::gp::Matrix<S> dx = gkc::gp::Matrix<S>::Zero(n, d);
+  gkc::gp::Vector<S> dt = gkc::gp::Vector<S>::Zero(k.num_parameters);
+  gkc::gp::kernel_gradients(k, xs, cs, dx, dt.data());
+  Eigen::VectorXd out(n * d + k.num_parameters);
+  out << Eigen::Map<const gkc::gp::Vector<S>>(dx.data(), n * d).template cast<double>(), dt.template cast<double>();
+  return out;
+}
+
+// K(X, X), k(X, Z) and diag k(X, X) of SumKernel<double, Dim, Parts...>, stacked column-wise.
+template <int Dim, template <class, int> class... Parts>
+Eigen::MatrixXd kernel_values(const Eigen::VectorXd& theta, const Eigen::MatrixXd& x, const Eigen::MatrixXd& z) {
+  gkc::gp::SumKernel<double, Dim, Parts...> k;
+  gkc::gp::set_parameters(k, theta);
+  Eigen::MatrixXd km(x.rows(), x.rows());
+  gkc::gp::kernel_matrix(k, x, km);
+  Eigen::MatrixXd out(x.rows(), x.rows() + z.rows() + 1);
+  out << km, gkc::gp::kernel_cross(k, x, z), gkc::gp::kernel_diagonal(k, x);
+  return out;
+}
+
+// The gradients of a sum kernel against double central differences, for the fixed latent
+// dimension Dim = 3 and for Eigen::Dynamic; both instances must also agree with each other to
+// rounding (the fixed-size path reorders only the sums of d = 3 squared differences).
+template <template <class, int> class... Parts>
 void check_sum_gradients(double tol_double, double tol_float) {
   const Eigen::Index n = 7, d = 3;
-  const Eigen::MatrixXd x = random_matrix(n, d, 3) * 0.7;
+  const Eigen::MatrixXd x = random_matrix(n, d, 3) * 0.7, z = random_matrix(4, d, 5) * 0.7;
   Eigen::MatrixXd c = random_matrix(n, n, 4);
   c = (c + c.transpose()).eval();
-  gkc::gp::SumKernel<double, Parts...> kd;
-  Eigen::VectorXd theta(kd.num_parameters);
+  using Dynamic = gkc::gp::SumKernel<double, Eigen::Dynamic, Parts...>;
+  Eigen::VectorXd theta(Dynamic::num_parameters);
   for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = 0.3 - 0.2 * double(i);
-  gkc::gp::set_parameters(kd, theta);
 
-  // analytic, in double and float
-  auto analytic = [&](auto scalar_tag) {
-    using S = decltype(scalar_tag);
-    gkc::gp::SumKernel<S, Parts...> k;
-    gkc::gp::set_parameters(k, theta);
-    const gkc::gp::Matrix<S> xs = x.cast<S>(), cs = c.cast<S>();
-    gkc::gp::Matrix<S> dx = gkc::gp::Matrix<S>::Zero(n, d);
-    gkc::gp::Vector<S> dt = gkc::gp::Vector<S>::Zero(k.num_parameters);
-    gkc::gp::kernel_gradients(k, xs, cs, dx, dt.data());
-    Eigen::VectorXd out(n * d + k.num_parameters);
-    out << Eigen::Map<const gkc::gp::Vector<S>>(dx.data(), n * d).template cast<double>(), dt.template cast<double>();
-    return out;
-  };
-  Eigen::VectorXd v0(n * d + kd.num_parameters);
+  Eigen::VectorXd v0(n * d + theta.size());
   v0 << Eigen::Map<const Eigen::VectorXd>(x.data(), n * d), theta;
   const Eigen::VectorXd numeric = central_difference_gradient(
       [&](const Eigen::VectorXd& v) {
-        gkc::gp::SumKernel<double, Parts...> k;
+        Dynamic k;
         gkc::gp::set_parameters(k, v.tail(k.num_parameters));
         const Eigen::MatrixXd xv = Eigen::Map<const Eigen::MatrixXd>(v.data(), n, d);
         return objective(k, xv, c);
       },
       v0);
-  INFO((gkc::gp::SumKernel<double, Parts...>::name()));
-  CHECK(relative_error(analytic(double{}), numeric) < tol_double);
-  CHECK(relative_error(analytic(float{}), numeric) < tol_float);
+  INFO(Dynamic::name());
+  const Eigen::VectorXd fixed_d = analytic_gradient<double, 3, Parts...>(theta, x, c);
+  const Eigen::VectorXd dynamic_d = analytic_gradient<double, Eigen::Dynamic, Parts...>(theta, x, c);
+  CHECK(relative_error(fixed_d, numeric) < tol_double);
+  CHECK(relative_error(dynamic_d, numeric) < tol_double);
+  CHECK(relative_error(analytic_gradient<float, 3, Parts...>(theta, x, c), numeric) < tol_float);
+  CHECK(relative_error(analytic_gradient<float, Eigen::Dynamic, Parts...>(theta, x, c), numeric) < tol_float);
+  // identical results of the fixed-size and dynamic paths (up to summation order)
+  const double same = gkc::testing::Tolerance<double>::fast_vs_naive;
+  CHECK(relative_error(fixed_d, dynamic_d) < same);
+  CHECK(relative_error(kernel_values<3, Parts...>(theta, x, z), kernel_values<Eigen::Dynamic, Parts...>(theta, x, z)) < same);
 }
 
 }  // namespace
 
-TEST_CASE("kernel gradients wrt inputs and log hyperparameters match central differences", "[gp][kernels]") {
+TEST_CASE("kernel gradients wrt inputs and log hyperparameters match central differences, for Dim = 3 and Dynamic",
+          "[gp][kernels]") {
   const double td = gkc::testing::Tolerance<double>::gradient, tf = gkc::testing::Tolerance<float>::gradient;
   check_sum_gradients<gkc::gp::RbfKernel>(td, tf);
   check_sum_gradients<gkc::gp::LinearKernel>(td, tf);
@@ -77,6 +104,23 @@ TEST_CASE("kernel gradients wrt inputs and log hyperparameters match central dif
   check_sum_gradients<gkc::gp::WhiteKernel>(td, tf);
   check_sum_gradients<gkc::gp::RbfKernel, gkc::gp::BiasKernel, gkc::gp::WhiteKernel>(td, tf);
   check_sum_gradients<gkc::gp::RbfKernel, gkc::gp::LinearKernel, gkc::gp::WhiteKernel>(td, tf);
+}
+
+TEST_CASE("kernels with a fixed latent dimension reject inputs of another dimension", "[gp][kernels]") {
+  const gkc::gp::RbfBiasWhite<double, 3> k;
+  const Eigen::MatrixXd x2 = random_matrix(5, 2, 1), x3 = random_matrix(5, 3, 2);
+  Eigen::MatrixXd km(5, 5), dx = Eigen::MatrixXd::Zero(5, 2);
+  Eigen::VectorXd dt = Eigen::VectorXd::Zero(k.num_parameters);
+  CHECK_THROWS_WITH(gkc::gp::kernel_matrix(k, x2, km), Catch::Contains("X has 2 columns") && Catch::Contains("Dim = 3"));
+  CHECK_THROWS_AS(gkc::gp::kernel_cross(k, x2, x2), std::invalid_argument);
+  CHECK_THROWS_AS(gkc::gp::kernel_cross(k, x3, x2), std::invalid_argument);
+  CHECK_THROWS_AS(gkc::gp::kernel_diagonal(k, x2), std::invalid_argument);
+  CHECK_THROWS_AS(gkc::gp::kernel_gradients(k, x2, km, dx, dt.data()), std::invalid_argument);
+  CHECK_NOTHROW(gkc::gp::kernel_matrix(k, x3, km));
+  // the single kernels and rebinding keep the dimension
+  static_assert(gkc::gp::RbfKernel<float, 2>::Dim == 2 && gkc::gp::WhiteKernel<double>::Dim == Eigen::Dynamic);
+  static_assert(std::is_same_v<gkc::gp::rebind_scalar_t<gkc::gp::RbfBiasWhite<double, 3>, float>, gkc::gp::RbfBiasWhite<float, 3>>);
+  CHECK_THROWS_AS(gkc::gp::kernel_matrix(gkc::gp::LinearKernel<double, 2>(), x3, km), std::invalid_argument);
 }
 
 TEMPLATE_TEST_CASE("kernel values follow their closed forms", "[gp][kernels]", float, double) {

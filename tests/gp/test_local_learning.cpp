@@ -1,5 +1,9 @@
 #include <catch2/catch.hpp>
 #include <gkc/gp/local_learning.hpp>
+#include <gkc/testing/finite_difference.hpp>
+#include <gkc/testing/tolerance.hpp>
+
+#include <cmath>
 
 #include "gp_test_data.hpp"
 
@@ -21,6 +25,70 @@ gkc::gp::Neighbourhoods ring_neighbourhoods(Eigen::Index n, Eigen::Index half) {
       h(2 * k + 1, l) = (l + n - k - 1) % n;
     }
   return h;
+}
+
+std::vector<Eigen::Index> all_rows(Eigen::Index n) {
+  std::vector<Eigen::Index> all(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) all[std::size_t(i)] = i;
+  return all;
+}
+
+// Every patch is the whole set.
+gkc::gp::Neighbourhoods full_neighbourhoods(Eigen::Index n) {
+  gkc::gp::Neighbourhoods all(n - 1, n);
+  for (Eigen::Index l = 0; l < n; ++l)
+    for (Eigen::Index a = 0, k = 0; k < n; ++k)
+      if (k != l) all(a++, l) = k;
+  return all;
+}
+
+// BC-GPDM (X = K_bc A) on two cycles of a ring, weights off their least-squares start;
+// optionally with the ring topology prior (LL-GPDM-style) on top.
+gkc::gp::GpModel<double> bc_model(bool topology) {
+  const Eigen::Index n = 20;
+  gkc::gp::ModelOptions o;
+  o.latent_dim = 2;
+  o.dynamics = gkc::gp::Dynamics::gpdm;
+  o.back_constraint_inverse_width = 0.5;
+  auto m = gkc::gp::make_model<double>(gp_test::curve_data(n, 5, 0.05, 3, nullptr, double(n) / 2), o);
+  m.back_weights += gp_test::noise_matrix(n, 2, 0.05, 12);
+  m.x = m.back_kernel * m.back_weights;
+  if (topology) m.topology = gkc::gp::make_topology_prior(gp_test::ring_weights(n, 2), 0.5);
+  gkc::gp::validate_model(m);
+  return m;
+}
+
+// ∂L_L/∂A_L of local_objective() (double and float) against double central differences of the
+// patch objective over the patch rows of A, X = K_bc A recomputed at every probe.
+void check_weight_gradient(const gkc::gp::GpModel<double>& m0, const std::vector<Eigen::Index>& patch) {
+  const Eigen::Index count = Eigen::Index(patch.size()), d = m0.latent_dim();
+  Eigen::VectorXd z0(count * d);
+  for (Eigen::Index c = 0; c < d; ++c)
+    for (Eigen::Index a = 0; a < count; ++a) z0(c * count + a) = m0.back_weights(patch[std::size_t(a)], c);
+  auto probe = m0;
+  gkc::gp::ModelWorkspace<double> ws;
+  const Eigen::VectorXd numeric = gkc::testing::central_difference_gradient(
+      [&](const Eigen::VectorXd& z) {
+        for (Eigen::Index c = 0; c < d; ++c)
+          for (Eigen::Index a = 0; a < count; ++a) probe.back_weights(patch[std::size_t(a)], c) = z(c * count + a);
+        probe.x = probe.back_kernel * probe.back_weights;
+        return gkc::gp::model_objective(probe, ws, static_cast<gkc::gp::ModelGradient<double>*>(nullptr), &patch);
+      },
+      z0);
+  gkc::gp::LocalWorkspace<double> lws;
+  REQUIRE(std::isfinite(gkc::gp::local_objective(m0, patch, lws)));
+  const Eigen::VectorXd analytic = Eigen::Map<const Eigen::VectorXd>(lws.weight_gradient.data(), count * d);
+  CHECK(gkc::testing::relative_error(analytic, numeric) < gkc::testing::Tolerance<double>::gradient);
+  const auto mf = gkc::gp::cast_model<float>(m0);
+  gkc::gp::LocalWorkspace<float> lwf;
+  REQUIRE(std::isfinite(gkc::gp::local_objective(mf, patch, lwf)));
+  const Eigen::VectorXd analytic_f =
+      Eigen::Map<const Eigen::VectorXf>(lwf.weight_gradient.data(), count * d).cast<double>();
+  CHECK(gkc::testing::relative_error(analytic_f, numeric) < gkc::testing::Tolerance<float>::gradient);
+  // the off-patch rows of A do move the patch objective only through K_bc: a patch gradient that
+  // ignored the chain rule (∂L_L/∂X_L alone) would differ
+  const Eigen::VectorXd naive = Eigen::Map<const Eigen::VectorXd>(lws.gradient.x.data(), count * d);
+  CHECK(gkc::testing::relative_error(naive, numeric) > 1e-2);
 }
 
 }  // namespace
@@ -105,9 +173,69 @@ TEST_CASE("local learning rejects bad neighbourhoods and options", "[gp][local]"
   gkc::gp::LocalLearningOptions o;
   o.latent_step = -1;
   CHECK_THROWS_AS(gkc::gp::learn_local(m, ring_neighbourhoods(20, 2), o), std::invalid_argument);
-  gkc::gp::ModelOptions bo;
-  bo.latent_dim = 2;
-  bo.back_constraint_inverse_width = 0.5;
-  auto bc = gkc::gp::make_model<double>(gp_test::curve_data(20, 3, 0.0, 1), bo);
-  CHECK_THROWS_WITH(gkc::gp::learn_local(bc, ring_neighbourhoods(20, 2)), Catch::Contains("BC-GPLVM"));
+  m.x(2, 1) = std::nan("");
+  CHECK_THROWS_WITH(gkc::gp::learn_local(m, ring_neighbourhoods(20, 2)), Catch::Contains("non-finite"));
+}
+
+TEST_CASE("BC-GPLVM patch gradient wrt the back-constraint weights matches central differences", "[gp][local]") {
+  const std::vector<Eigen::Index> patch{0, 1, 2, 3, 5, 8, 9, 10, 17, 18, 19};
+  SECTION("BC-GPDM") { check_weight_gradient(bc_model(false), patch); }
+  SECTION("with a topology prior, whose residuals reach neighbours outside the patch") {
+    check_weight_gradient(bc_model(true), patch);
+  }
+}
+
+TEST_CASE("BC-GPLVM local gradient on all rows equals the full-batch gradient, and a full-neighbourhood step the full-batch step",
+          "[gp][local]") {
+  for (bool topology : {false, true}) {
+    INFO("topology prior " << topology);
+    auto m = bc_model(topology);
+    auto full = m;
+    const Eigen::Index n = m.size(), d = m.latent_dim();
+    gkc::gp::ModelWorkspace<double> ws;
+    gkc::gp::ModelGradient<double> g;
+    gkc::gp::model_objective(full, ws, &g);
+    Eigen::VectorXd packed;
+    gkc::gp::pack_gradient(full, g, packed);
+    const Eigen::MatrixXd grad_a = Eigen::Map<const Eigen::MatrixXd>(packed.data(), n, d);  // K_bcᵀ ∂L/∂X
+    gkc::gp::LocalWorkspace<double> lws;
+    gkc::gp::local_objective(m, all_rows(n), lws);
+    CHECK(gkc::testing::relative_error(lws.weight_gradient, grad_a) < 1e-13);
+
+    gkc::gp::LocalLearningOptions o;
+    o.iterations = 1;
+    o.latent_step = 1e-3;
+    o.hyper_step = 1e-4;
+    o.max_change = 1e9;  // no clipping
+    gkc::gp::learn_local(m, full_neighbourhoods(n), o);
+    const Eigen::MatrixXd expected_a = full.back_weights - 1e-3 * grad_a;
+    CHECK((m.back_weights - expected_a).cwiseAbs().maxCoeff() < 1e-13);
+    CHECK(gkc::testing::relative_error(m.x, Eigen::MatrixXd(full.back_kernel * expected_a)) < 1e-13);
+    const Eigen::VectorXd ty = gkc::gp::parameters(full.kernel_y) - 1e-4 * g.theta_y;
+    CHECK((gkc::gp::parameters(m.kernel_y) - ty).cwiseAbs().maxCoeff() < 1e-13);
+  }
+}
+
+TEST_CASE("BC-GPLVM local learning lowers the full objective and keeps X = K_bc A", "[gp][local]") {
+  const auto start = bc_model(false);
+  gkc::gp::ModelWorkspace<double> ws;
+  auto* none = static_cast<gkc::gp::ModelGradient<double>*>(nullptr);
+  const double before = gkc::gp::model_objective(start, ws, none);
+  for (int threads : {1, 2}) {
+    auto m = start, again = start;
+    gkc::gp::LocalLearningOptions o;
+    o.iterations = 200;
+    o.latent_step = 2e-3;
+    o.hyper_step = 2e-4;
+    o.threads = threads;
+    const auto r = gkc::gp::learn_local(m, ring_neighbourhoods(20, 3), o);
+    gkc::gp::learn_local(again, ring_neighbourhoods(20, 3), o);
+    const double after = gkc::gp::model_objective(m, ws, none);
+    INFO("threads " << threads << ": full objective before " << before << " after " << after);
+    CHECK(r.skipped == 0);
+    CHECK(after < before);
+    CHECK(m.back_weights != start.back_weights);
+    CHECK(m.back_weights == again.back_weights);  // deterministic
+    CHECK(gkc::testing::relative_error(m.x, Eigen::MatrixXd(m.back_kernel * m.back_weights)) < 1e-15);
+  }
 }

@@ -204,6 +204,42 @@ TEST_CASE("patch objective (eq. 4.10) gradients match central differences and eq
   CHECK(gkc::testing::relative_error(local.theta_y, full.theta_y) < 1e-14);
 }
 
+TEST_CASE("a model with a fixed latent dimension gives the dynamic model's objective and gradients", "[gp][model]") {
+  // LL-GPDM with two sequences: mapping, dynamics, topology and first-point terms all enter
+  const Eigen::Index n = 14;
+  const Eigen::MatrixXd y = gp_test::curve_data(n, 4, 0.05, 7);
+  const auto prior = gkc::gp::make_topology_prior(gp_test::ring_weights(n, 3), 0.5);
+  auto dynamic = gkc::gp::make_ll_gpdm<double>(y, prior, {}, {8, 6});
+  auto fixed = gkc::gp::make_ll_gpdm<double, 3>(y, prior, {}, {8, 6});
+  static_assert(decltype(fixed)::Dim == 3 && decltype(dynamic)::Dim == Eigen::Dynamic);
+  dynamic.x += gp_test::noise_matrix(n, 3, 0.1, 11);
+  fixed.x = dynamic.x;
+  gkc::gp::ModelWorkspace<double> ws;
+  gkc::gp::ModelGradient<double> gd, gf;
+  const double vd = gkc::gp::model_objective(dynamic, ws, &gd), vf = gkc::gp::model_objective(fixed, ws, &gf);
+  const double same = gkc::testing::Tolerance<double>::fast_vs_naive;
+  CHECK(vf == Approx(vd).epsilon(same));
+  CHECK(gkc::testing::relative_error(gf.x, gd.x) < same);
+  CHECK(gkc::testing::relative_error(gf.theta_y, gd.theta_y) < same);
+  CHECK(gkc::testing::relative_error(gf.theta_x, gd.theta_x) < same);
+  check_both(dynamic);  // and the dynamic one against central differences
+}
+
+TEST_CASE("a model with a fixed latent dimension rejects another dimension", "[gp][model]") {
+  const Eigen::MatrixXd y = gp_test::curve_data(10, 3, 0.0, 1);
+  CHECK_THROWS_WITH((gkc::gp::make_gplvm<double, 3>(y, 2)), Catch::Contains("latent_dim = 2") && Catch::Contains("Dim = 3"));
+  ModelOptions o;
+  o.latent_dim = 2;
+  CHECK_THROWS_AS((gkc::gp::make_model<double, gkc::gp::RbfBiasWhite<double, 3>, gkc::gp::RbfLinearWhite<double, 3>>(y, o)),
+                  std::invalid_argument);
+  auto m = gkc::gp::make_gplvm<double, 2>(y, 2);
+  CHECK_NOTHROW(gkc::gp::validate_model(m));
+  m.x = Eigen::MatrixXd::Zero(10, 3);
+  CHECK_THROWS_WITH(gkc::gp::validate_model(m), Catch::Contains("x has 3 columns") && Catch::Contains("Dim = 2"));
+  gkc::gp::ModelWorkspace<double> ws;
+  CHECK_THROWS_AS(gkc::gp::model_objective(m, ws, static_cast<gkc::gp::ModelGradient<double>*>(nullptr)), std::invalid_argument);
+}
+
 TEST_CASE("duplicate latent points make K singular: jitter is added and reported", "[gp][model]") {
   ModelOptions o;
   o.latent_dim = 2;

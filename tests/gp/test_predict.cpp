@@ -11,7 +11,7 @@ TEMPLATE_TEST_CASE("prediction interpolates the training data at zero noise and 
   using S = TestType;
   Eigen::MatrixXd z;
   const Eigen::MatrixXd y = gp_test::curve_data(15, 5, 0.0, 3, &z);
-  gkc::gp::SumKernel<S, gkc::gp::RbfKernel, gkc::gp::WhiteKernel> k;
+  gkc::gp::SumKernel<S, Eigen::Dynamic, gkc::gp::RbfKernel, gkc::gp::WhiteKernel> k;
   k.template part<0>() = gkc::gp::RbfKernel<S>(S(1), S(2));
   // noise far below the data: 1e-10 (double) / 1e-5 (float, whose K would not factorise below ~1e-6)
   k.template part<1>() = gkc::gp::WhiteKernel<S>(S(sizeof(S) == 8 ? 1e-10 : 1e-5));

@@ -76,7 +76,15 @@ TEST_CASE("loading corrupted or mismatched files gives errors naming line and fi
   CHECK_THROWS_WITH(load(replace("sequences 2 6 4", "sequences 2 6 5")), Catch::Contains("sum to 11"));
   // a float model type with the wrong kernel is a mismatch too
   std::istringstream in(good);
-  using Other = gkc::gp::GpModel<double, gkc::gp::SumKernel<double, gkc::gp::RbfKernel, gkc::gp::WhiteKernel>>;
+  using Other = gkc::gp::GpModel<double, gkc::gp::SumKernel<double, Eigen::Dynamic, gkc::gp::RbfKernel, gkc::gp::WhiteKernel>>;
   CHECK_THROWS_AS(gkc::gp::load_model<Other>(in), std::runtime_error);
   CHECK_THROWS_WITH(gkc::gp::load_model<gkc::gp::GpModel<double>>(std::string("/nonexistent/m.txt")), Catch::Contains("/nonexistent/m.txt"));
+  // a model type with a fixed latent dimension loads files of that dimension only (the file has d = 3)
+  std::istringstream in3(good), in2(good);
+  const auto fixed = gkc::gp::load_model<gkc::gp::FixedGpModel<double, 3>>(in3);
+  gkc::gp::ModelWorkspace<double> ws;
+  auto* none = static_cast<gkc::gp::ModelGradient<double>*>(nullptr);
+  CHECK(gkc::gp::model_objective(fixed, ws, none) == Approx(gkc::gp::model_objective(rich_model(), ws, none)).epsilon(1e-12));
+  CHECK_THROWS_WITH((gkc::gp::load_model<gkc::gp::FixedGpModel<double, 2>>(in2, "model.txt")),
+                    Catch::Contains("model.txt:5") && Catch::Contains("compiled for Dim = 2"));
 }

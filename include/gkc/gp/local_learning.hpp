@@ -1,6 +1,12 @@
 /// @file
 /// Topology-aware local learning (§4.3, eqs. 4.9–4.10): repeated MAP gradient steps on random
 /// precomputed neighbourhoods X_L, updating their latent points and the shared hyperparameters.
+///
+/// Back-constrained models (BC-GPLVM, X = K_bc A) are supported: their latent parameters are
+/// the weights A, and a step on patch L moves the weights A_L of the patch rows along
+/// ∂L_L/∂A_L = K_bc[:, L]ᵀ ∂L_L/∂X (chain rule through the kernel regression). Since every x_i
+/// depends on every a_j, all latent points follow (X += K_bc[:, L] ΔA_L); the patch still
+/// decides which parameters move, so with the full neighbourhood a step is the full-batch step.
 #pragma once
 
 #include <gkc/gp/model.hpp>
@@ -9,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -55,11 +62,16 @@ struct LocalLearningResult {
   std::vector<S> values;      ///< patch objective before each step (eq. 4.10)
 };
 
-/// Scratch of local_step(), reused across steps.
+/// Scratch and results of local_objective() / local_step(), reused across steps.
 template <class S>
 struct LocalWorkspace {
   ModelWorkspace<S> model;
-  ModelGradient<S> gradient;
+  ModelGradient<S> gradient;      ///< ∂L_L/∂x_i for the patch rows (M × d, patch order) and ∂L_L/∂θ
+  /// BC-GPLVM only: ∂L_L/∂A_L, the gradient with respect to the patch rows of the back-constraint
+  /// weights A (M × d, patch order); see local_objective().
+  Matrix<S> weight_gradient;
+  Matrix<S> full_x_gradient;      ///< BC-GPLVM with a topology prior: ∂L_L/∂X over all N rows (scratch)
+  Matrix<S> change;               ///< BC-GPLVM: the clipped change of A_L in the last step (scratch)
   std::vector<Eigen::Index> patch;
 };
 
@@ -70,24 +82,50 @@ S clipped(S step, S limit) {
   return std::max(-limit, std::min(limit, step));
 }
 
-template <class Model>
-void check_local_model(const Model& m) {
-  validate_model(m);
-  if (m.back_constrained())
-    throw std::invalid_argument("gp local learning: back-constrained models (BC-GPLVM) are not supported; use learn()");
+/// ∂L_L/∂A_L of a back-constrained model from the patch gradient in ws (see local_objective()).
+template <class Model, class S>
+void back_constraint_patch_gradient(const Model& m, const std::vector<Eigen::Index>& patch, LocalWorkspace<S>& ws) {
+  const Eigen::Index count = Eigen::Index(patch.size()), d = m.latent_dim();
+  const Matrix<S>& kbc = m.back_kernel;
+  ws.weight_gradient.setZero(count, d);
+  if (m.topology.empty()) {
+    // L_L reaches X only through X_L = K_bc[L, :] A, so ∂L_L/∂A_L = K_bc[L, L]ᵀ ∂L_L/∂X_L.
+    for (Eigen::Index a = 0; a < count; ++a)
+      for (Eigen::Index b = 0; b < count; ++b)
+        ws.weight_gradient.row(a) += kbc(patch[std::size_t(b)], patch[std::size_t(a)]) * ws.gradient.x.row(b);
+  } else {
+    // The centres' topology residuals also involve their neighbours outside the patch:
+    // ∂L_L/∂A_L = K_bc[:, L]ᵀ ∂L_L/∂X with the full N × d gradient (patch rows from
+    // ws.gradient.x, which contains the topology term there; other rows from the topology term).
+    ws.full_x_gradient = ws.model.dtopo;
+    for (Eigen::Index a = 0; a < count; ++a) ws.full_x_gradient.row(patch[std::size_t(a)]) = ws.gradient.x.row(a);
+    for (Eigen::Index a = 0; a < count; ++a)
+      ws.weight_gradient.row(a).noalias() = kbc.col(patch[std::size_t(a)]).transpose() * ws.full_x_gradient;
+  }
 }
 
-}  // namespace internal
-
-namespace internal {
-
-/// x_i ← x_i − η_X g_x, θ ← θ − η_θ g_θ on the patch, each change clipped to ±max_change.
+/// The step of local_step() on ws.patch from the gradient in ws, each change clipped to
+/// ±max_change: x_L ← x_L − η_X ∂L_L/∂x_L (BC-GPLVM: A_L ← A_L − η_X ∂L_L/∂A_L and
+/// X ← X + K_bc[:, L] ΔA_L), θ ← θ − η_θ ∂L_L/∂θ.
 template <class Model, class S>
-void apply_local_update(Model& m, const std::vector<Eigen::Index>& patch, const ModelGradient<S>& g, S latent_step,
-                        S hyper_step, S max_change) {
-  for (std::size_t a = 0; a < patch.size(); ++a)
-    for (Eigen::Index c = 0; c < m.latent_dim(); ++c)
-      m.x(patch[a], c) -= clipped(latent_step * g.x(Eigen::Index(a), c), max_change);
+void apply_local_update(Model& m, LocalWorkspace<S>& ws, S latent_step, S hyper_step, S max_change) {
+  const std::vector<Eigen::Index>& patch = ws.patch;
+  const ModelGradient<S>& g = ws.gradient;
+  if (m.back_constrained()) {
+    ws.change.resize(Eigen::Index(patch.size()), m.latent_dim());
+    for (std::size_t a = 0; a < patch.size(); ++a)
+      for (Eigen::Index c = 0; c < m.latent_dim(); ++c) {
+        const S delta = -clipped(latent_step * ws.weight_gradient(Eigen::Index(a), c), max_change);
+        ws.change(Eigen::Index(a), c) = delta;
+        m.back_weights(patch[a], c) += delta;
+      }
+    // X = K_bc A is kept up to rounding; learn_local() recomputes it exactly at the end.
+    for (std::size_t a = 0; a < patch.size(); ++a) m.x.noalias() += m.back_kernel.col(patch[a]) * ws.change.row(Eigen::Index(a));
+  } else {
+    for (std::size_t a = 0; a < patch.size(); ++a)
+      for (Eigen::Index c = 0; c < m.latent_dim(); ++c)
+        m.x(patch[a], c) -= clipped(latent_step * g.x(Eigen::Index(a), c), max_change);
+  }
   auto update = [&](auto& kernel, const Vector<S>& gt) {
     visit_parts(kernel, [&](auto& part, int offset) {
       for (int i = 0; i < part.num_parameters; ++i) part.theta[i] -= clipped(hyper_step * gt[offset + i], max_change);
@@ -96,14 +134,6 @@ void apply_local_update(Model& m, const std::vector<Eigen::Index>& patch, const 
   update(m.kernel_y, g.theta_y);
   if (m.dynamics != Dynamics::none) update(m.kernel_x, g.theta_x);
   for (Eigen::Index j = 0; j < m.log_scales.size(); ++j) m.log_scales[j] -= clipped(hyper_step * g.log_scales[j], max_change);
-}
-
-/// Patch objective and gradient into ws; +∞ if not finite.
-template <class Model, class S>
-S evaluate_patch(const Model& m, const std::vector<Eigen::Index>& patch, LocalWorkspace<S>& ws) {
-  const S value = model_objective(m, ws.model, &ws.gradient, &patch);
-  if (!std::isfinite(double(value)) || !ws.gradient.x.allFinite()) return std::numeric_limits<S>::infinity();
-  return value;
 }
 
 /// Sorted, distinct patch of reference l: neighbourhoods.col(l) ∪ {l}.
@@ -116,15 +146,39 @@ inline void make_patch(const Neighbourhoods& hoods, Eigen::Index l, std::vector<
 
 }  // namespace internal
 
+/// The patch objective L_L of eq. 4.10 (model_objective() on the rows `patch`, sorted and
+/// distinct) and its gradient with respect to the patch's parameters, written to ws:
+/// ws.gradient holds ∂L_L/∂x_i for the patch rows and ∂L_L/∂θ. For a back-constrained model
+/// (BC-GPLVM, X = K_bc A) the patch's latent parameters are the weights A_L of its rows, and
+/// ws.weight_gradient = ∂L_L/∂A_L = K_bc[:, L]ᵀ ∂L_L/∂X. ∂L_L/∂X is non-zero only on the patch
+/// rows, unless a topology prior reaches the centres' neighbours outside the patch. With the
+/// patch = all rows these are exactly the full-batch gradients (pack_gradient()).
+/// Returns +∞ if the objective or the gradient is not finite.
+template <class Model>
+typename Model::ScalarType local_objective(const Model& m, const std::vector<Eigen::Index>& patch,
+                                           LocalWorkspace<typename Model::ScalarType>& ws) {
+  using S = typename Model::ScalarType;
+  const S value = model_objective(m, ws.model, &ws.gradient, &patch);
+  if (!std::isfinite(double(value)) || !ws.gradient.x.allFinite()) return std::numeric_limits<S>::infinity();
+  if (m.back_constrained()) internal::back_constraint_patch_gradient(m, patch, ws);
+  return value;
+}
+
 /// One local MAP step (eqs. 4.9–4.10) on the patch `patch` (sorted, distinct row indices):
 /// x_i ← x_i − η_X ∂L_L/∂x_i for i in the patch, θ ← θ − η_θ ∂L_L/∂θ, each change clipped to
-/// ±max_change. Returns the patch objective before the step (+∞: nothing changed).
+/// ±max_change. For BC-GPLVM the patch's weights move instead, a_i ← a_i − η_X ∂L_L/∂a_i, and
+/// every latent point follows through X ← X + K_bc[:, L] ΔA_L: block-coordinate descent on A,
+/// O(N·M·d) per step on top of the patch objective. Returns the patch objective before the
+/// step (+∞: nothing changed).
 template <class Model>
 typename Model::ScalarType local_step(Model& m, const std::vector<Eigen::Index>& patch, typename Model::ScalarType latent_step,
                                       typename Model::ScalarType hyper_step, typename Model::ScalarType max_change,
                                       LocalWorkspace<typename Model::ScalarType>& ws) {
-  const auto value = internal::evaluate_patch(m, patch, ws);
-  if (std::isfinite(double(value))) internal::apply_local_update(m, patch, ws.gradient, latent_step, hyper_step, max_change);
+  const auto value = local_objective(m, patch, ws);
+  if (std::isfinite(double(value))) {
+    if (&ws.patch != &patch) ws.patch = patch;
+    internal::apply_local_update(m, ws, latent_step, hyper_step, max_change);
+  }
   return value;
 }
 
@@ -133,14 +187,16 @@ typename Model::ScalarType local_step(Model& m, const std::vector<Eigen::Index>&
 /// neighbourhoods.col(l) ∪ {l}, and applies local_step() with η_t = η_0/(1 + decay·t); with
 /// options.threads > 1, non-overlapping patches of a round are evaluated concurrently. Every
 /// applied or skipped (non-finite) patch counts as a step; draws dropped for overlap do not. Deterministic for a given seed and thread count.
-/// @throws std::invalid_argument for bad options, a back-constrained model, neighbourhoods not
-///         having N columns, or an index outside [0, N).
+/// A back-constrained model (BC-GPLVM) is learned through its weights: each step updates the
+/// patch rows A_L of A (see local_step()), and X = K_bc A is recomputed exactly at the end.
+/// @throws std::invalid_argument for bad options, an invalid model, neighbourhoods not having N
+///         columns, or an index outside [0, N).
 template <class Model>
 LocalLearningResult<typename Model::ScalarType> learn_local(Model& m, const Neighbourhoods& neighbourhoods,
                                                             const LocalLearningOptions& options = {}) {
   using S = typename Model::ScalarType;
   options.validate();
-  internal::check_local_model(m);
+  validate_model(m);
   const Eigen::Index n = m.size();
   if (neighbourhoods.cols() != n || neighbourhoods.rows() < 1) {
     std::ostringstream os;
@@ -178,19 +234,19 @@ LocalLearningResult<typename Model::ScalarType> learn_local(Model& m, const Neig
       active.push_back(active.size());
     }
     if (active.size() == 1) {
-      values[0] = internal::evaluate_patch(m, ws[0].patch, ws[0]);
+      values[0] = local_objective(m, ws[0].patch, ws[0]);
     } else {
       std::vector<std::thread> pool;
       for (std::size_t k = 1; k < active.size(); ++k)
-        pool.emplace_back([&, k] { values[k] = internal::evaluate_patch(m, ws[k].patch, ws[k]); });
-      values[0] = internal::evaluate_patch(m, ws[0].patch, ws[0]);
+        pool.emplace_back([&, k] { values[k] = local_objective(m, ws[k].patch, ws[k]); });
+      values[0] = local_objective(m, ws[0].patch, ws[0]);
       for (auto& th : pool) th.join();
     }
     for (std::size_t k = 0; k < active.size(); ++k) {
       const double schedule = 1.0 / (1.0 + options.decay * double(t));
       if (std::isfinite(double(values[k])))
-        internal::apply_local_update(m, ws[k].patch, ws[k].gradient, S(options.latent_step * schedule),
-                                     S(options.hyper_step * schedule), S(options.max_change));
+        internal::apply_local_update(m, ws[k], S(options.latent_step * schedule), S(options.hyper_step * schedule),
+                                     S(options.max_change));
       else
         ++out.skipped;
       for (Eigen::Index i : ws[k].patch) used[std::size_t(i)] = 0;
@@ -199,6 +255,7 @@ LocalLearningResult<typename Model::ScalarType> learn_local(Model& m, const Neig
       ++t;
     }
   }
+  if (m.back_constrained()) m.x.noalias() = m.back_kernel * m.back_weights;  // remove the rounding drift of the steps
   return out;
 }
 

@@ -20,6 +20,8 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 namespace gkc {
@@ -66,14 +68,23 @@ struct ModelOptions {
   }
 };
 
-/// A GP latent variable model. Invariants (checked by validate_model()): y is N × D, x is N × d,
-/// log_scales is empty or D, sequence_lengths sum to N, topology is empty or N points in d
-/// dimensions, back_weights is empty or N × d with back_kernel N × N and x = back_kernel·back_weights.
-template <class Scalar, class KernelY = RbfBiasWhite<Scalar>, class KernelX = RbfLinearWhite<Scalar>>
+/// A GP latent variable model. Invariants (checked by validate_model()): y is N × D, x is N × d
+/// with d = Dim when the kernels' latent dimension Dim is fixed, log_scales is empty or D,
+/// sequence_lengths sum to N, topology is empty or N points in d dimensions, back_weights is
+/// empty or N × d with back_kernel N × N and x = back_kernel·back_weights.
+///
+/// Both kernels take latent points, so they share the compile-time latent dimension Dim
+/// (Eigen::Dynamic by default; e.g. FixedGpModel<double, 3> evaluates its kernels on fixed-size
+/// 3-vectors). X itself is stored N × d with a run-time d either way.
+template <class Scalar, class KernelY = RbfBiasWhite<Scalar>, class KernelX = RbfLinearWhite<Scalar, KernelY::Dim>>
 struct GpModel {
   using ScalarType = Scalar;
   using KernelYType = KernelY;
   using KernelXType = KernelX;
+  static constexpr int Dim = KernelY::Dim;  ///< latent dimension at compile time (Eigen::Dynamic: any)
+  static_assert(int(KernelX::Dim) == int(KernelY::Dim), "GpModel: KernelY and KernelX must have the same latent dimension Dim");
+  static_assert(std::is_same_v<typename KernelY::Scalar, Scalar> && std::is_same_v<typename KernelX::Scalar, Scalar>,
+                "GpModel: kernels must use the model's Scalar");
 
   Matrix<Scalar> y;            ///< N × D training data with the mean removed
   RowVector<Scalar> y_mean;    ///< 1 × D mean added back by prediction
@@ -104,6 +115,11 @@ struct GpModel {
   }
 };
 
+/// The default GPLVM / GPDM model (rbf + bias + white mapping, rbf + linear + white dynamics)
+/// with a fixed latent dimension Dim (e.g. 2 or 3) for fixed-size kernel evaluation.
+template <class Scalar, int Dim = Eigen::Dynamic>
+using FixedGpModel = GpModel<Scalar, RbfBiasWhite<Scalar, Dim>, RbfLinearWhite<Scalar, Dim>>;
+
 /// Throws std::invalid_argument naming the first violated invariant of GpModel.
 template <class Model>
 void validate_model(const Model& m) {
@@ -111,6 +127,9 @@ void validate_model(const Model& m) {
   auto fail = [](const std::string& s) { throw std::invalid_argument("gp model: " + s); };
   if (n < 2 || dim < 1) fail("y must be N × D with N >= 2, D >= 1");
   if (m.x.rows() != n || d < 1) fail("x must be N × d (N = rows of y), d >= 1");
+  if (Model::Dim != Eigen::Dynamic && d != Model::Dim)
+    fail("x has " + std::to_string(d) + " columns but the model type is compiled for latent dimension Dim = " +
+         std::to_string(int(Model::Dim)));
   if (m.y_mean.size() != dim) fail("y_mean must have D entries");
   if (m.log_scales.size() != 0 && m.log_scales.size() != dim) fail("log_scales must be empty or have D entries");
   if (!m.y.allFinite()) fail("y has a non-finite entry");
@@ -134,7 +153,11 @@ void validate_model(const Model& m) {
 template <class Scalar>
 struct ModelWorkspace {
   LikelihoodWorkspace<Scalar> likelihood;
-  Matrix<Scalar> xl, yl, xin, xout, dxin, dxout, dtopo;
+  Matrix<Scalar> xl, yl, xin, xout, dxin, dxout;
+  /// N × d gradient of the topology term of the last evaluation with a gradient, over all rows:
+  /// on a patch it is also non-zero at the centres' neighbours outside the patch (BC-GPLVM local
+  /// learning chains those through the back constraint).
+  Matrix<Scalar> dtopo;
   std::vector<Eigen::Index> position, source, target, sequence_of;
   std::vector<char> is_start;
   CholeskyReport report_y;  ///< factorisation of K_Y in the last evaluation
@@ -427,6 +450,9 @@ GpModel<Scalar, KernelY, KernelX> make_model(const Matrix<Scalar>& y, const Mode
   options.validate();
   if (y.rows() < 2 || y.cols() < 1) throw std::invalid_argument("gp::make_model: Y must be N × D with N >= 2");
   if (!y.allFinite()) throw std::invalid_argument("gp::make_model: Y has a non-finite entry");
+  if (KernelY::Dim != Eigen::Dynamic && options.latent_dim != KernelY::Dim)
+    throw std::invalid_argument("gp::make_model: ModelOptions::latent_dim = " + std::to_string(options.latent_dim) +
+                                " but the model type is compiled for latent dimension Dim = " + std::to_string(int(KernelY::Dim)));
   GpModel<Scalar, KernelY, KernelX> m;
   m.y_mean = y.colwise().mean();
   m.y = y.rowwise() - m.y_mean;
@@ -440,15 +466,15 @@ GpModel<Scalar, KernelY, KernelX> make_model(const Matrix<Scalar>& y, const Mode
   const double variance = std::max(double(m.y.squaredNorm()) / double(m.y.size()), 1e-12);
   internal::visit_parts(m.kernel_y, [&](auto& part, int) {
     using P = std::remove_reference_t<decltype(part)>;
-    if constexpr (std::is_same_v<P, RbfKernel<Scalar>>) part.theta[0] = Scalar(std::log(variance));
-    if constexpr (std::is_same_v<P, WhiteKernel<Scalar>>) part.theta[0] = Scalar(std::log(1e-2 * variance));
-    if constexpr (std::is_same_v<P, BiasKernel<Scalar>>) part.theta[0] = Scalar(std::log(1e-1 * variance));
+    if constexpr (internal::is_rbf<P>::value) part.theta[0] = Scalar(std::log(variance));
+    if constexpr (internal::is_white<P>::value) part.theta[0] = Scalar(std::log(1e-2 * variance));
+    if constexpr (internal::is_bias<P>::value) part.theta[0] = Scalar(std::log(1e-1 * variance));
   });
   internal::visit_parts(m.kernel_x, [&](auto& part, int) {
     using P = std::remove_reference_t<decltype(part)>;
-    if constexpr (std::is_same_v<P, RbfKernel<Scalar>>) part.theta[0] = Scalar(std::log(0.2));
-    if constexpr (std::is_same_v<P, LinearKernel<Scalar>>) part.theta[0] = Scalar(std::log(0.1));
-    if constexpr (std::is_same_v<P, WhiteKernel<Scalar>>) part.theta[0] = Scalar(std::log(1e-2));
+    if constexpr (internal::is_rbf<P>::value) part.theta[0] = Scalar(std::log(0.2));
+    if constexpr (internal::is_linear<P>::value) part.theta[0] = Scalar(std::log(0.1));
+    if constexpr (internal::is_white<P>::value) part.theta[0] = Scalar(std::log(1e-2));
   });
   if (options.back_constraint_inverse_width > 0) {
     m.back_inverse_width = Scalar(options.back_constraint_inverse_width);
@@ -463,35 +489,36 @@ GpModel<Scalar, KernelY, KernelX> make_model(const Matrix<Scalar>& y, const Mode
   return m;
 }
 
-/// GPLVM (eq. 3.2) with GPmat's rbf + bias + white covariance.
-template <class Scalar>
-GpModel<Scalar> make_gplvm(const Matrix<Scalar>& y, Eigen::Index latent_dim) {
+/// GPLVM (eq. 3.2) with GPmat's rbf + bias + white covariance; Dim fixes the latent dimension at
+/// compile time (make_gplvm<double, 3>(y, 3)); latent_dim must then equal Dim.
+template <class Scalar, int Dim = Eigen::Dynamic>
+FixedGpModel<Scalar, Dim> make_gplvm(const Matrix<Scalar>& y, Eigen::Index latent_dim) {
   ModelOptions o;
   o.latent_dim = latent_dim;
-  return make_model<Scalar>(y, o);
+  return make_model<Scalar, RbfBiasWhite<Scalar, Dim>, RbfLinearWhite<Scalar, Dim>>(y, o);
 }
 
 /// GPDM (eq. 3.3) or, with balanced = true, B-GPDM; sequence_lengths empty = one sequence.
-template <class Scalar>
-GpModel<Scalar> make_gpdm(const Matrix<Scalar>& y, Eigen::Index latent_dim, std::vector<Eigen::Index> sequence_lengths = {},
-                          bool balanced = false) {
+template <class Scalar, int Dim = Eigen::Dynamic>
+FixedGpModel<Scalar, Dim> make_gpdm(const Matrix<Scalar>& y, Eigen::Index latent_dim,
+                                    std::vector<Eigen::Index> sequence_lengths = {}, bool balanced = false) {
   ModelOptions o;
   o.latent_dim = latent_dim;
   o.dynamics = balanced ? Dynamics::balanced : Dynamics::gpdm;
   o.sequence_lengths = std::move(sequence_lengths);
-  return make_model<Scalar>(y, o);
+  return make_model<Scalar, RbfBiasWhite<Scalar, Dim>, RbfLinearWhite<Scalar, Dim>>(y, o);
 }
 
 /// LL-GPDM (eq. 3.4): GPDM plus the topology prior; X starts at `initial_x` (e.g. the prior
 /// structure's coordinates) when it is non-empty.
-template <class Scalar>
-GpModel<Scalar> make_ll_gpdm(const Matrix<Scalar>& y, TopologyPrior<Scalar> prior, const Matrix<Scalar>& initial_x = {},
-                             std::vector<Eigen::Index> sequence_lengths = {}) {
+template <class Scalar, int Dim = Eigen::Dynamic>
+FixedGpModel<Scalar, Dim> make_ll_gpdm(const Matrix<Scalar>& y, TopologyPrior<Scalar> prior, const Matrix<Scalar>& initial_x = {},
+                                       std::vector<Eigen::Index> sequence_lengths = {}) {
   ModelOptions o;
-  o.latent_dim = prior.dimension() > 0 ? prior.dimension() : 3;
+  o.latent_dim = prior.dimension() > 0 ? prior.dimension() : (Dim > 0 ? Dim : 3);
   o.dynamics = Dynamics::gpdm;
   o.sequence_lengths = std::move(sequence_lengths);
-  GpModel<Scalar> m = make_model<Scalar>(y, o);
+  auto m = make_model<Scalar, RbfBiasWhite<Scalar, Dim>, RbfLinearWhite<Scalar, Dim>>(y, o);
   if (initial_x.size() > 0) {
     if (initial_x.rows() != m.size() || initial_x.cols() != o.latent_dim)
       throw std::invalid_argument("gp::make_ll_gpdm: initial_x must be N × d");

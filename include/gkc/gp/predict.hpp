@@ -18,7 +18,7 @@ template <class Kernel>
 struct GpPredictor {
   using S = typename Kernel::Scalar;
   Kernel kernel;
-  Matrix<S> inputs_t;       ///< d × N training inputs (columns = points)
+  LatentPoints<S, Kernel::Dim> inputs_t;  ///< d × N training inputs (columns = points; d = Kernel::Dim when fixed)
   Matrix<S> factor;         ///< lower Cholesky factor of K(X, X) (+ jitter)
   Matrix<S> alpha;          ///< K⁻¹ Y, N × D
   RowVector<S> mean;        ///< added to every predicted mean (the data mean, or zero)
@@ -32,6 +32,7 @@ struct GpPredictor {
 
 /// Builds a predictor from training pairs (x_i, y_i); `mean` is added to predictions.
 /// Returns report.ok = false (and no usable predictor) if K cannot be factorised even with jitter.
+/// @throws std::invalid_argument for mismatched shapes or X's columns differing from a fixed Kernel::Dim.
 template <class Kernel>
 GpPredictor<Kernel> make_predictor(const Kernel& kernel, const Matrix<typename Kernel::Scalar>& x,
                                    const Matrix<typename Kernel::Scalar>& y, const RowVector<typename Kernel::Scalar>& mean,
@@ -39,6 +40,7 @@ GpPredictor<Kernel> make_predictor(const Kernel& kernel, const Matrix<typename K
   using S = typename Kernel::Scalar;
   if (x.rows() != y.rows() || x.rows() < 1) throw std::invalid_argument("gp::make_predictor: X and Y need the same N >= 1 rows");
   if (mean.size() != y.cols()) throw std::invalid_argument("gp::make_predictor: mean must have D entries");
+  internal::check_latent_dim<Kernel::Dim>(x.cols(), "gp::make_predictor", "X");
   GpPredictor<Kernel> p;
   p.kernel = kernel;
   p.inputs_t = x.transpose();
@@ -112,7 +114,7 @@ Prediction<typename Kernel::Scalar> predict(const GpPredictor<Kernel>& p, const 
   out.variance = kernel_diagonal(p.kernel, xs) - v.colwise().squaredNorm().transpose();
   if (!include_noise)
     internal::visit_parts(p.kernel, [&](const auto& part, int) {
-      if constexpr (std::is_same_v<std::decay_t<decltype(part)>, WhiteKernel<S>>) out.variance.array() -= part.variance();
+      if constexpr (internal::is_white<std::decay_t<decltype(part)>>::value) out.variance.array() -= part.variance();
     });
   return out;
 }
@@ -127,12 +129,27 @@ struct PointPrediction {
   Vector<S> weights; ///< scratch for the backward pass
 };
 
+namespace internal {
+
+template <class Kernel>
+void check_point(const GpPredictor<Kernel>& p, const Vector<typename Kernel::Scalar>& x, const char* where) {
+  if (x.size() != p.input_dim()) {
+    std::ostringstream os;
+    os << where << ": the point has " << x.size() << " entries, the predictor's input dimension is " << p.input_dim();
+    throw std::invalid_argument(os.str());
+  }
+}
+
+}  // namespace internal
+
 /// Eqs. 3.12–3.13 at one point x (d), keeping what predict_point_gradient() needs.
+/// @throws std::invalid_argument if x does not have the predictor's input dimension.
 template <class Kernel>
 void predict_point(const GpPredictor<Kernel>& p, const Vector<typename Kernel::Scalar>& x,
                    PointPrediction<typename Kernel::Scalar>& out, bool include_noise = true) {
   using S = typename Kernel::Scalar;
-  const Matrix<S> xt = x;  // d × 1
+  internal::check_point(p, x, "gp::predict_point");
+  const Eigen::Map<const LatentPoints<S, Kernel::Dim>> xt(x.data(), x.size(), 1);  // d × 1, no copy
   out.k.setZero(p.size());
   Eigen::Map<Matrix<S>> krow(out.k.data(), 1, p.size());
   internal::visit_parts(p.kernel, [&](const auto& part, int) { internal::add_cross(part, xt, p.inputs_t, krow, false); });
@@ -141,24 +158,30 @@ void predict_point(const GpPredictor<Kernel>& p, const Vector<typename Kernel::S
   p.factor.template triangularView<Eigen::Lower>().solveInPlace(out.kinv_k);
   out.variance = -out.kinv_k.squaredNorm();
   p.factor.transpose().template triangularView<Eigen::Upper>().solveInPlace(out.kinv_k);
-  Vector<S> diag = Vector<S>::Zero(1);
+  Eigen::Matrix<S, 1, 1> diag = Eigen::Matrix<S, 1, 1>::Zero();
   internal::visit_parts(p.kernel, [&](const auto& part, int) {
-    if (include_noise || !std::is_same_v<std::decay_t<decltype(part)>, WhiteKernel<S>>) internal::add_diag(part, xt, diag);
+    if (include_noise || !internal::is_white<std::decay_t<decltype(part)>>::value) internal::add_diag(part, xt, diag);
   });
   out.variance += diag[0];
 }
 
 /// Backward pass of predict_point(): adds to dx the gradient ∂L/∂x given ∂L/∂mean (D) and ∂L/∂variance.
+/// @throws std::invalid_argument if x or dx does not have the predictor's input dimension.
 template <class Kernel>
 void predict_point_gradient(const GpPredictor<Kernel>& p, const Vector<typename Kernel::Scalar>& x,
                             PointPrediction<typename Kernel::Scalar>& pt, const Vector<typename Kernel::Scalar>& d_mean,
                             typename Kernel::Scalar d_variance, Vector<typename Kernel::Scalar>& dx) {
+  using S = typename Kernel::Scalar;
+  internal::check_point(p, x, "gp::predict_point_gradient");
+  internal::check_point(p, dx, "gp::predict_point_gradient (dx)");
   // ∂μ/∂x = αᵀ ∂k/∂x, ∂σ²/∂x = ∂k(x,x)/∂x − 2 (K⁻¹k)ᵀ ∂k/∂x.
   pt.weights.noalias() = p.alpha * d_mean;
   pt.weights -= (2 * d_variance) * pt.kinv_k;
+  const Eigen::Map<const LatentPoint<S, Kernel::Dim>> xp(x.data(), x.size());  // fixed-size when Dim > 0
+  Eigen::Map<LatentPoint<S, Kernel::Dim>> dxp(dx.data(), dx.size());
   internal::visit_parts(p.kernel, [&](const auto& part, int) {
-    internal::add_cross_gradient(part, x, p.inputs_t, pt.weights, dx);
-    internal::add_diag_gradient(part, x, d_variance, dx);
+    internal::add_cross_gradient(part, xp, p.inputs_t, pt.weights, dxp);
+    internal::add_diag_gradient(part, xp, d_variance, dxp);
   });
 }
 

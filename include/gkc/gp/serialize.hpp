@@ -254,6 +254,9 @@ Model load_model(std::istream& in, const std::string& source = "<stream>") {
   r.record("size");
   const auto n = r.number<long long>("N"), dim = r.number<long long>("D"), d = r.number<long long>("d");
   if (n < 2 || dim < 1 || d < 1) r.fail("size N >= 2, D >= 1, d >= 1 required");
+  if (Model::Dim != Eigen::Dynamic && d != Model::Dim)
+    r.fail("file has latent dimension d = " + std::to_string(d) + " but the model type is compiled for Dim = " +
+           std::to_string(int(Model::Dim)));
   r.record("dynamics");
   const std::string dyn = r.word("dynamics");
   if (dyn == "none") m.dynamics = Dynamics::none;
