@@ -1,8 +1,10 @@
-// Benchmarks: parse + FK of a 1-minute 120 fps AMC (walker-generated), cycle extraction over the staged
-// walking trials (7 AMC, 20 BVH, 23 subject-35 CSVs).
+// Benchmarks: parse + FK of a 1-minute 120 fps AMC (walker-generated), the same minute converted to the
+// articulated layer's pose and posed by gkc/skeleton FK, cycle extraction (heel-strike and mid-swing
+// cycles) over the staged walking trials (7 AMC, 20 BVH, 23 subject-35 CSVs).
 #include <benchmark/benchmark.h>
 #include <gkc/io/mocap.hpp>
 #include <gkc/mocap.hpp>
+#include <gkc/skeleton/forward_kinematics.hpp>
 #include <gkc/testing/data_dir.hpp>
 
 #include <filesystem>
@@ -53,6 +55,20 @@ void fk_only_1min(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * m.frames);
 }
 BENCHMARK(fk_only_1min)->Name("mocap/fk_1min")->Unit(benchmark::kMillisecond);
+
+void to_articulated_fk_1min(benchmark::State& state) {
+  const OneMinute& m = one_minute();
+  const gkc::MocapMotion motion = gkc::parse_amc(m.amc, m.skeleton);
+  gkc::ArticulatedPoser<double> poser(m.skeleton);
+  gkc::KinematicState<double> ks;
+  for (auto _ : state)
+    for (int f = 0; f < motion.frames(); ++f) {
+      gkc::forward_kinematics(poser.skeleton(), poser(motion.channels.col(f)), ks, false);
+      benchmark::DoNotOptimize(ks.position.data());
+    }
+  state.SetItemsProcessed(state.iterations() * m.frames);
+}
+BENCHMARK(to_articulated_fk_1min)->Name("mocap/to_articulated_fk_1min")->Unit(benchmark::kMillisecond);
 
 void cycle_extraction_all_trials(benchmark::State& state) {
   static const std::vector<std::pair<Eigen::MatrixXd, double>> trials = [] {
