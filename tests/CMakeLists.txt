@@ -32,6 +32,18 @@ foreach(module IN LISTS gkc_test_modules)
   catch_discover_tests(${target} TEST_PREFIX "${module}:" PROPERTIES SKIP_REGULAR_EXPRESSION "GKC_SKIP")
 endforeach()
 
+# The fast paths once more at -O3 -march=native: the tests above are built for the baseline
+# ISA, so this is what checks the AVX-512 (or AVX2) specialisations of core/simd.hpp and the
+# many-pairs loops against the naive reference and finite differences on this machine.
+if(GKC_MARCH_NATIVE)
+  add_executable(gkc_test_core_native core/test_simd.cpp core/test_set_correlation.cpp
+                                      $<TARGET_OBJECTS:gkc_catch_main>)
+  target_link_libraries(gkc_test_core_native PRIVATE gkc::gkc Catch2::Catch2 gkc_dev_flags gkc_fast_flags)
+  set_target_properties(gkc_test_core_native PROPERTIES UNITY_BUILD ${GKC_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 0)
+  target_include_directories(gkc_test_core_native PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(gkc_test_core_native TEST_PREFIX "core_native:")
+endif()
+
 # The installed package works: install into a scratch prefix, then configure and
 # build a tiny consumer with find_package(gkc CONFIG REQUIRED).
 add_test(NAME install:consumer_builds

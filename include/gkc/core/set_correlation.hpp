@@ -23,6 +23,7 @@
 #include "assert.hpp"
 #include "correlation.hpp"
 #include "kernel_set.hpp"
+#include "simd.hpp"
 
 namespace gkc {
 
@@ -49,19 +50,6 @@ constexpr Eigen::Index kChunk = 64;  ///< observations per block (culling, share
 
 template <class Scalar>
 using ChunkArray = Eigen::Array<Scalar, 1, kChunk>;
-
-/// (x)^{n/2} for a small positive integer n, without pow.
-template <class T>
-T half_power(const T& x, int n) {
-  T p = x;
-  for (int k = 2; k < n / 2 * 2; k += 2) p = p * x;  // x^{⌊n/2⌋}
-  if (n == 1) return x.sqrt();
-  return (n % 2) ? T(p * x.sqrt()) : p;
-}
-template <>
-inline float half_power(const float& x, int n) { return std::pow(x, 0.5f * float(n)); }
-template <>
-inline double half_power(const double& x, int n) { return std::pow(x, 0.5 * double(n)); }
 
 /// Observations copied into padded chunks: rows of means, variances and the per-observation
 /// factor v_j σ_j^n (so that the pair coefficient needs no per-pair work for it), plus per-chunk
@@ -199,37 +187,34 @@ void prepare_gradient(MeansMatrix<Scalar, Dim>* J, Eigen::Index dim, Eigen::Inde
   J->setZero();
 }
 
-/// SIMD packet of Scalar, and the few Eigen packet primitives the hot loops use. Eigen's pexp
-/// and prsqrt are its own vectorised implementations (accurate to a few ulp; no -ffast-math).
-template <class Scalar>
-struct Simd {
-  using P = typename Eigen::internal::packet_traits<Scalar>::type;
-  static constexpr int size = Eigen::internal::unpacket_traits<P>::size;
-  static P load(const Scalar* p) { return Eigen::internal::ploadu<P>(p); }
-  static P set(Scalar x) { return Eigen::internal::pset1<P>(x); }
-  static Scalar sum(const P& p) { return Eigen::internal::predux(p); }
-};
-using Eigen::internal::padd;
-using Eigen::internal::pexp;
-using Eigen::internal::pmadd;
-using Eigen::internal::pmul;
-using Eigen::internal::prsqrt;
-using Eigen::internal::psub;
-
-/// x^{n/2} for a packet, given x and x^{-1/2}·x = √x cheaply: x^{⌊n/2⌋}·(√x if n odd).
+/// y^N for a packet from y and ρ = y²: ρ^{⌊N/2⌋}, times y if N is odd.
 template <int N, class P>
-P half_power_packet(const P& x, const P& sqrt_x) {
-  P p = N >= 2 ? x : sqrt_x;
-  for (int k = 4; k <= N; k += 2) p = pmul(p, x);
-  if (N >= 2 && N % 2) p = pmul(p, sqrt_x);
-  return p;
+P power_from_square(const P& y, const P& rho) {
+  if constexpr (N == 1) {
+    return y;
+  } else {
+    P p = rho;
+    for (int k = 1; k < N / 2; ++k) p = pmul(p, rho);
+    if constexpr (N % 2 == 1) p = pmul(p, y);
+    return p;
+  }
 }
+
+/// log₂e / 8: the scale α² folded into the template's frame (see aniso_iso) and offsets (iso_iso).
+template <class Scalar>
+constexpr Scalar kExponentScale = Scalar(1.44269504088896340735992468100189214) / Scalar(8);
 
 /// Aniso template (in eigenframes) × isotropic observations, fixed Dim. Returns Σ_ij w_i v_j K_ij
 /// and the template's mean gradients (and, if asked, covariance gradients).
-/// Per pair, in a_i's eigenframe U: e = Uᵀ(μ_b − μ_a), t_k = λ_k + σ_b², q = Σ e_k²/t_k,
-/// K = w v (2π)^{n/2} √(|Σ_a| σ_b^{2n} / Π t_k) e^{−q/2}; 1/t_k = r Π_{m≠k} t_m with r = (Π t)^{-1}
-/// = rsqrt(Π t)², so a pair costs one rsqrt, one exp and a few dozen multiply-adds.
+///
+/// Per pair, in a_i's eigenframe U: e = Uᵀ(μ_b − μ_a), t_k = λ_k + σ_b², q = Σ e_k²/t_k and
+/// K = C_i f_j |S|^{-1/2} e^{−q/2}, with C_i = w_i (2π)^{n/2} √|Σ_a| and f_j = v_j σ_b^n.
+/// The loop computes scaled quantities so that every constant is folded into the template:
+///   y = 2/√Π t (ptwo_rsqrt), ρ = y² = 4/Π t, w_k = ρ Π_{m≠k} t_m = 4/t_k,
+///   ẽ = α e with α² = log₂e/8 (α folded into U and Uᵀμ_a),
+///   v'_k = w_k ẽ_k = 4α e_k/t_k,   −Σ v'_k ẽ_k = −4α² q = −(log₂e/2) q,
+///   K̃ = f_j y 2^{−Σ v'ẽ} = 2 f_j |S|^{-1/2} e^{−q/2}, so K = (C_i/2) K̃.
+/// So a pair costs one rsqrt estimate, one 2^x and about forty multiply-adds, no division.
 template <bool kCut, bool kGrad, bool kCov, class Scalar, int Dim>
 Scalar aniso_iso(const AnisotropicSet<Scalar, Dim>& a, const PaddedObservations<Scalar, Dim>& obs, Scalar cutoff,
                  MeansMatrix<Scalar, Dim>* J_means, std::vector<Eigen::Matrix<Scalar, Dim, Dim>>* J_cov) {
@@ -242,81 +227,99 @@ Scalar aniso_iso(const AnisotropicSet<Scalar, Dim>& a, const PaddedObservations<
   constexpr int W = V::size;
   constexpr int kOuter = Dim * (Dim + 1) / 2;
   const Scalar norm = std::pow(two_pi<Scalar>(), Scalar(Dim) / Scalar(2));
+  const Scalar alpha = std::sqrt(kExponentScale<Scalar>);
   const Scalar* mrow[Dim];
   for (int m = 0; m < Dim; ++m) mrow[m] = obs.means.row(m).data();
   const Scalar* var = obs.variances.data();
   const Scalar* fac = obs.factors.data();
-  const P minus_half = V::set(Scalar(-0.5));
+  const P zero = V::set(0);
+  // Cut pairs with q > 2c, i.e. −Σ v'ẽ < −(log₂e/2)·2c.
+  const P cut_bound = V::set(-Scalar(8) * kExponentScale<Scalar> * cutoff);
   Scalar total = 0;
   for (Eigen::Index i = 0; i < a.size(); ++i) {
     if (a.weights[i] == Scalar(0)) continue;  // invisible: contributes nothing, gradient 0
     const Matrix& U = a.frame(i);
     const Vector& lam = a.eigenvalues(i);
     const Vector mu = a.means.col(i);
-    const Vector c = U.transpose() * mu;
-    const Scalar Ci = a.weights[i] * norm * std::sqrt(lam.prod());
+    const Vector c = alpha * (U.transpose() * mu);
+    const Scalar half_Ci = Scalar(0.5) * a.weights[i] * norm * std::sqrt(lam.prod());
     const Scalar lam_max = lam.maxCoeff();
     P Uk[Dim][Dim], lamk[Dim], minus_c[Dim];
     for (int k = 0; k < Dim; ++k) {
-      for (int m = 0; m < Dim; ++m) Uk[k][m] = V::set(U(m, k));
+      for (int m = 0; m < Dim; ++m) Uk[k][m] = V::set(alpha * U(m, k));
       lamk[k] = V::set(lam[k]);
       minus_c[k] = V::set(-c[k]);
     }
-    const P Cp = V::set(Ci);
-    P acc_value = V::set(0), acc_g[Dim], acc_inv_t[Dim], acc_outer[kOuter];
-    for (int k = 0; k < Dim; ++k) acc_g[k] = acc_inv_t[k] = V::set(0);
-    for (auto& x : acc_outer) x = V::set(0);
+    P acc_value = zero, acc_g[Dim], acc_w[Dim], acc_outer[kOuter];
+    for (int k = 0; k < Dim; ++k) acc_g[k] = acc_w[k] = zero;
+    for (auto& x : acc_outer) x = zero;
 
     for (Eigen::Index ch = 0; ch < obs.chunks; ++ch) {
       if (kCut && Scalar(0.5) * obs.box_distance_sq(ch, mu) / (lam_max + obs.max_variance[ch]) > cutoff) continue;
       const bool uniform = obs.uniform[std::size_t(ch)] != 0;
-      P u_inv_t[Dim], u_rs = V::set(0);
+      P u_w[Dim], u_y = zero;
       if (uniform) {
-        // One variance in this chunk (an octree level): S⁻¹ and |S| are per-chunk constants.
+        // One variance in this chunk (an octree level): w_k and y are per-chunk constants.
         const Scalar s = var[ch * kChunk];
         Scalar prod = 1;
-        for (int k = 0; k < Dim; ++k) prod *= lam[k] + s, u_inv_t[k] = V::set(Scalar(1) / (lam[k] + s));
-        u_rs = V::set(Scalar(1) / std::sqrt(prod));
+        for (int k = 0; k < Dim; ++k) prod *= lam[k] + s, u_w[k] = V::set(Scalar(4) / (lam[k] + s));
+        u_y = V::set(Scalar(2) / std::sqrt(prod));
       }
       // The block body, instantiated for the shared-variance and per-observation cases so that
       // neither carries the other's registers.
       auto block = [&](auto uniform_tag) {
         constexpr bool kUniform = decltype(uniform_tag)::value;
-        for (Eigen::Index off = ch * kChunk; off < (ch + 1) * kChunk; off += W) {
-          P e[Dim];
-          for (int k = 0; k < Dim; ++k) {
-            e[k] = minus_c[k];
-            for (int m = 0; m < Dim; ++m) e[k] = pmadd(Uk[k][m], V::load(mrow[m] + off), e[k]);
-          }
-          P inv_t[Dim], rs;
+        // Two packets per step, statement by statement, so that the two dependency chains
+        // (≈90 cycles each: rsqrt estimate, Newton, 2^x) overlap in the out-of-order window.
+        constexpr int kU = 2;
+        static_assert(kChunk % (kU * W) == 0, "chunk must hold whole steps");
+        for (Eigen::Index off0 = ch * kChunk; off0 < (ch + 1) * kChunk; off0 += kU * W) {
+          P e[kU][Dim], w[kU][Dim], y[kU], v[kU][Dim], nq[kU], K[kU];
+          for (int k = 0; k < Dim; ++k)
+            for (int u = 0; u < kU; ++u) {
+              e[u][k] = minus_c[k];
+              for (int m = 0; m < Dim; ++m) e[u][k] = pmadd(Uk[k][m], V::load(mrow[m] + off0 + u * W), e[u][k]);
+            }
           if constexpr (kUniform) {
-            for (int k = 0; k < Dim; ++k) inv_t[k] = u_inv_t[k];
-            rs = u_rs;
+            for (int u = 0; u < kU; ++u) {
+              for (int k = 0; k < Dim; ++k) w[u][k] = u_w[k];
+              y[u] = u_y;
+            }
           } else {
-            const P s = V::load(var + off);
-            P t[Dim], prefix[Dim + 1];
-            prefix[0] = V::set(1);
-            for (int k = 0; k < Dim; ++k) t[k] = padd(s, lamk[k]), prefix[k + 1] = pmul(prefix[k], t[k]);
-            rs = prsqrt(prefix[Dim]);  // |S|^{-1/2}
-            P suffix = pmul(rs, rs);   // |S|^{-1}
-            for (int k = Dim - 1; k >= 0; --k) inv_t[k] = pmul(prefix[k], suffix), suffix = pmul(suffix, t[k]);
+            // prefix[k] = Π_{m<k} t_m; w_k = ρ prefix[k] Π_{m>k} t_m, the suffix built backwards.
+            P t[kU][Dim], prefix[kU][Dim], suffix[kU];
+            for (int u = 0; u < kU; ++u) {
+              const P s = V::load(var + off0 + u * W);
+              for (int k = 0; k < Dim; ++k) t[u][k] = padd(s, lamk[k]);
+            }
+            for (int u = 0; u < kU; ++u) prefix[u][0] = t[u][0];
+            for (int k = 1; k < Dim; ++k)
+              for (int u = 0; u < kU; ++u) prefix[u][k] = pmul(prefix[u][k - 1], t[u][k]);
+            for (int u = 0; u < kU; ++u) y[u] = ptwo_rsqrt(prefix[u][Dim - 1]);
+            for (int u = 0; u < kU; ++u) suffix[u] = pmul(y[u], y[u]);  // ρ
+            for (int k = Dim - 1; k >= 1; --k)
+              for (int u = 0; u < kU; ++u) w[u][k] = pmul(prefix[u][k - 1], suffix[u]), suffix[u] = pmul(suffix[u], t[u][k]);
+            for (int u = 0; u < kU; ++u) w[u][0] = suffix[u];
           }
-          P v[Dim];
-          for (int k = 0; k < Dim; ++k) v[k] = pmul(inv_t[k], e[k]);
-          P q = pmul(v[0], e[0]);
-          for (int k = 1; k < Dim; ++k) q = pmadd(v[k], e[k], q);
-          P K = pmul(pmul(Cp, V::load(fac + off)), pmul(rs, pexp(pmul(minus_half, q))));
-          if constexpr (kCut)
-            K = Eigen::internal::pselect(Eigen::internal::pcmp_lt(V::set(Scalar(2) * cutoff), q), V::set(0), K);
-          acc_value = padd(acc_value, K);
-          if constexpr (kGrad)
-            for (int k = 0; k < Dim; ++k) acc_g[k] = pmadd(K, v[k], acc_g[k]);
-          if constexpr (kCov) {
-            int p = 0;
-            for (int k = 0; k < Dim; ++k) {
-              acc_inv_t[k] = pmadd(K, inv_t[k], acc_inv_t[k]);
-              const P Kv = pmul(K, v[k]);
-              for (int l = k; l < Dim; ++l) acc_outer[p] = pmadd(Kv, v[l], acc_outer[p]), ++p;
+          for (int k = 0; k < Dim; ++k)
+            for (int u = 0; u < kU; ++u) v[u][k] = pmul(w[u][k], e[u][k]);
+          for (int u = 0; u < kU; ++u) nq[u] = pnmadd(v[u][0], e[u][0], zero);
+          for (int k = 1; k < Dim; ++k)
+            for (int u = 0; u < kU; ++u) nq[u] = pnmadd(v[u][k], e[u][k], nq[u]);
+          for (int u = 0; u < kU; ++u) K[u] = pmul(pmul(V::load(fac + off0 + u * W), y[u]), pexp2(nq[u]));
+          for (int u = 0; u < kU; ++u) {
+            if constexpr (kCut)
+              K[u] = Eigen::internal::pselect(Eigen::internal::pcmp_lt(nq[u], cut_bound), zero, K[u]);
+            acc_value = padd(acc_value, K[u]);
+            if constexpr (kGrad)
+              for (int k = 0; k < Dim; ++k) acc_g[k] = pmadd(K[u], v[u][k], acc_g[k]);
+            if constexpr (kCov) {
+              int p = 0;
+              for (int k = 0; k < Dim; ++k) {
+                acc_w[k] = pmadd(K[u], w[u][k], acc_w[k]);
+                const P Kv = pmul(K[u], v[u][k]);
+                for (int l = k; l < Dim; ++l) acc_outer[p] = pmadd(Kv, v[u][l], acc_outer[p]), ++p;
+              }
             }
           }
         }
@@ -326,21 +329,24 @@ Scalar aniso_iso(const AnisotropicSet<Scalar, Dim>& a, const PaddedObservations<
       else
         block(std::false_type{});
     }
-    const Scalar value_i = V::sum(acc_value);
+    const Scalar value_i = half_Ci * V::sum(acc_value);
     total += value_i;
+    // Undo the scaling: Σ K e_k/t_k = (C_i/2)/(4α) Σ K̃ v'_k, Σ K/t_k = (C_i/2)/4 Σ K̃ w_k.
+    const Scalar to_v = half_Ci / (Scalar(4) * alpha);
     if (J_means) {
       // ∂K/∂μ_a = K S⁻¹(μ_b − μ_a) = K U diag(1/t) e.
       Vector g;
-      for (int k = 0; k < Dim; ++k) g[k] = V::sum(acc_g[k]);
+      for (int k = 0; k < Dim; ++k) g[k] = to_v * V::sum(acc_g[k]);
       J_means->col(i) = U * g;
     }
     if (J_cov) {
       // ∂K/∂Σ_a = ½K(Σ_a⁻¹ − S⁻¹ + u uᵀ), in the eigenframe diag(1/λ − 1/t) + v vᵀ.
       Matrix G;
       int p = 0;
+      const Scalar to_vv = to_v / (Scalar(4) * alpha);
       for (int k = 0; k < Dim; ++k)
-        for (int l = k; l < Dim; ++l) G(k, l) = G(l, k) = V::sum(acc_outer[p++]);
-      for (int k = 0; k < Dim; ++k) G(k, k) += value_i / lam[k] - V::sum(acc_inv_t[k]);
+        for (int l = k; l < Dim; ++l) G(k, l) = G(l, k) = to_vv * V::sum(acc_outer[p++]);
+      for (int k = 0; k < Dim; ++k) G(k, k) += value_i / lam[k] - half_Ci / Scalar(4) * V::sum(acc_w[k]);
       (*J_cov)[std::size_t(i)] = Scalar(0.5) * U * G * U.transpose();
     }
   }
@@ -349,6 +355,8 @@ Scalar aniso_iso(const AnisotropicSet<Scalar, Dim>& a, const PaddedObservations<
 
 /// Isotropic template × isotropic observations (eq. 5.3 per pair), fixed Dim: with
 /// s = σ_a² + σ_b² and d = μ_b − μ_a, K = w v (2π σ_a² σ_b² / s)^{n/2} e^{−|d|²/(2s)}.
+/// Scaled as in aniso_iso: d̃ = α d, y = 2/√s, ρ = y² = 4/s, −|d̃|²ρ = −(log₂e/2)|d|²/s, and
+/// K̃ = f_j y^n 2^{−|d̃|²ρ} = 2^n K / C_i with C_i = w_i (2π σ_a²)^{n/2}, f_j = v_j σ_b^n.
 template <bool kCut, bool kGrad, bool kVar, class Scalar, int Dim>
 Scalar iso_iso(const IsotropicSet<Scalar, Dim>& a, const PaddedObservations<Scalar, Dim>& obs, Scalar cutoff,
                MeansMatrix<Scalar, Dim>* J_means, Eigen::Array<Scalar, 1, Eigen::Dynamic>* J_var) {
@@ -357,48 +365,52 @@ Scalar iso_iso(const IsotropicSet<Scalar, Dim>& a, const PaddedObservations<Scal
   using P = typename V::P;
   constexpr int W = V::size;
   const Scalar norm = std::pow(two_pi<Scalar>(), Scalar(Dim) / Scalar(2));
+  const Scalar alpha = std::sqrt(kExponentScale<Scalar>);
+  const Scalar beta = Scalar(4) * kExponentScale<Scalar>;  // log₂e/2: nq = −β|d|²/s
   const Scalar* mrow[Dim];
   for (int m = 0; m < Dim; ++m) mrow[m] = obs.means.row(m).data();
   const Scalar* var = obs.variances.data();
   const Scalar* fac = obs.factors.data();
-  const P minus_half = V::set(Scalar(-0.5)), n_dim = V::set(Scalar(Dim));
+  const P zero = V::set(0), alpha_p = V::set(alpha), n_beta = V::set(Scalar(Dim) * beta);
+  const P cut_bound = V::set(-Scalar(2) * beta * cutoff);
   Scalar total = 0;
   for (Eigen::Index i = 0; i < a.size(); ++i) {
     if (a.weights[i] == Scalar(0)) continue;
     const Scalar sa = a.variances[i];
     const Eigen::Matrix<Scalar, Dim, 1> mu = a.means.col(i);
-    P mup[Dim];
-    for (int k = 0; k < Dim; ++k) mup[k] = V::set(mu[k]);
-    const P Cp = V::set(a.weights[i] * norm * half_power(sa, Dim)), sap = V::set(sa);
-    P acc_value = V::set(0), acc_var = V::set(0), acc_g[Dim];
-    for (auto& x : acc_g) x = V::set(0);
+    P minus_mu[Dim];
+    for (int k = 0; k < Dim; ++k) minus_mu[k] = V::set(-alpha * mu[k]);
+    const Scalar Ci = a.weights[i] * norm * std::pow(sa, Scalar(Dim) / Scalar(2)) / Scalar(1 << Dim);
+    const P sap = V::set(sa);
+    P acc_value = zero, acc_var = zero, acc_g[Dim];
+    for (auto& x : acc_g) x = zero;
     for (Eigen::Index ch = 0; ch < obs.chunks; ++ch) {
       if (kCut && Scalar(0.5) * obs.box_distance_sq(ch, mu) / (sa + obs.max_variance[ch]) > cutoff) continue;
       for (Eigen::Index off = ch * kChunk; off < (ch + 1) * kChunk; off += W) {
         P d[Dim];
-        d[0] = psub(V::load(mrow[0] + off), mup[0]);
-        P d2 = pmul(d[0], d[0]);
-        for (int k = 1; k < Dim; ++k) d[k] = psub(V::load(mrow[k] + off), mup[k]), d2 = pmadd(d[k], d[k], d2);
-        const P rs = prsqrt(padd(V::load(var + off), sap));  // s^{-1/2}
-        const P r = pmul(rs, rs);
-        const P q = pmul(d2, r);
-        P K = pmul(pmul(Cp, V::load(fac + off)), pmul(half_power_packet<Dim>(r, rs), pexp(pmul(minus_half, q))));
-        if constexpr (kCut)
-          K = Eigen::internal::pselect(Eigen::internal::pcmp_lt(V::set(Scalar(2) * cutoff), q), V::set(0), K);
+        d[0] = pmadd(V::load(mrow[0] + off), alpha_p, minus_mu[0]);
+        P nd2 = pnmadd(d[0], d[0], zero);
+        for (int k = 1; k < Dim; ++k) d[k] = pmadd(V::load(mrow[k] + off), alpha_p, minus_mu[k]), nd2 = pnmadd(d[k], d[k], nd2);
+        const P y = ptwo_rsqrt(padd(V::load(var + off), sap));
+        const P rho = pmul(y, y);
+        const P nq = pmul(nd2, rho);
+        P K = pmul(pmul(V::load(fac + off), power_from_square<Dim>(y, rho)), pexp2(nq));
+        if constexpr (kCut) K = Eigen::internal::pselect(Eigen::internal::pcmp_lt(nq, cut_bound), zero, K);
         acc_value = padd(acc_value, K);
         if constexpr (kGrad) {
-          const P Kr = pmul(K, r);
+          const P Kr = pmul(K, rho);
           for (int k = 0; k < Dim; ++k) acc_g[k] = pmadd(Kr, d[k], acc_g[k]);
-          // ∂K/∂σ_a² = ½K(n/σ_a² − n/s + |d|²/s²).
-          if constexpr (kVar) acc_var = pmadd(Kr, psub(q, n_dim), acc_var);
+          if constexpr (kVar) acc_var = pmadd(Kr, padd(nq, n_beta), acc_var);
         }
       }
     }
-    const Scalar value_i = V::sum(acc_value);
+    const Scalar value_i = Ci * V::sum(acc_value);
     total += value_i;
+    // Σ K d_k/s = C_i/(4α) Σ K̃ρ d̃_k.
     if (J_means)
-      for (int k = 0; k < Dim; ++k) (*J_means)(k, i) = V::sum(acc_g[k]);
-    if (J_var) (*J_var)[i] = Scalar(0.5) * (Scalar(Dim) * value_i / sa + V::sum(acc_var));
+      for (int k = 0; k < Dim; ++k) (*J_means)(k, i) = Ci / (Scalar(4) * alpha) * V::sum(acc_g[k]);
+    // ∂K/∂σ_a² = ½K(n/σ_a² − n/s + |d|²/s²), and Σ K(|d|²/s − n)/s = −C_i/(4β) Σ K̃ρ(nq + nβ).
+    if (J_var) (*J_var)[i] = Scalar(0.5) * (Scalar(Dim) * value_i / sa - Ci / (Scalar(4) * beta) * V::sum(acc_var));
   }
   return total;
 }
