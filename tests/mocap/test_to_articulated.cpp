@@ -7,16 +7,7 @@
 #include <filesystem>
 #include <random>
 
-#include "testing/data.hpp"
-
-#ifndef MOCAP_DATA
-#define MOCAP_DATA(var, rel)                                                                         \
-  const std::filesystem::path var = ::gkc::testing::data_file(rel);                                 \
-  if (var.empty()) {                                                                                \
-    WARN("GKC_SKIP: real data '" << (rel) << "' not found under " << ::gkc::testing::data_dir()); \
-    return;                                                                                         \
-  }
-#endif
+#include "mocap/mocap_test_data.hpp"
 
 namespace {
 
