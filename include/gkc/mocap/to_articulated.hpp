@@ -18,6 +18,7 @@
 /// times output_unit_mm equals MocapFk's origin of joint j in millimetres.
 #pragma once
 
+#include <gkc/core/assert.hpp>
 #include <gkc/mocap/forward_kinematics.hpp>
 #include <gkc/mocap/skeleton.hpp>
 #include <gkc/skeleton/pose.hpp>
@@ -113,7 +114,7 @@ Skeleton<Scalar> articulated_skeleton(const MocapSkeleton& s, const ArticulatedC
 template <class Scalar>
 class ArticulatedPoser {
  public:
-  /// Throws as articulated_skeleton does.
+  /// Throws as articulated_skeleton does. Keeps a pointer to `s`, which must outlive the poser.
   explicit ArticulatedPoser(const MocapSkeleton& s, const ArticulatedConversionOptions& options = {})
       : s_(&s), skeleton_(articulated_skeleton<Scalar>(s, options)), plan_(internal::fk_plan(s)) {
     k_ = Scalar(s.unit_mm / options.output_unit_mm);
