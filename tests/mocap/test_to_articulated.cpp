@@ -133,3 +133,32 @@ TEST_CASE("conversion bad input: translation on a non-root joint, wrong channel 
   s.limits.insert(s.limits.begin() + s.channel_starts()[lt], Eigen::Vector2d(-1, 1));
   CHECK_THROWS_WITH(gkc::articulated_skeleton(s), Catch::Contains("joint " + std::to_string(lt) + " ('ltibia') has translation channel ty"));
 }
+
+TEST_CASE("channels_from_articulated inverts articulated_poses: same channels (mod 360°) and positions", "[mocap][articulated][data]") {
+  MOCAP_DATA(asf, "cmu/35/35.asf");
+  MOCAP_DATA(amc, "cmu/35/35_01.amc");
+  MOCAP_DATA(bvh, "cmu_bvh/32/32_01.bvh");  // root rotation near ±180°
+  const gkc::MocapSkeleton s = gkc::read_asf(asf.string());
+  const gkc::MocapMotion m = gkc::read_amc(amc.string(), s);
+  const auto b = gkc::read_bvh(bvh.string(), {gkc::cmu_length_unit_mm});
+  const gkc::WalkerSubject w = gkc::make_walker(4, {1});
+  for (const auto* sm : {&s, &b.skeleton, &w.skeleton}) {
+    const gkc::MocapMotion& mo = sm == &s ? m : sm == &b.skeleton ? b.motion : w.motion;
+    INFO(sm->names[1]);
+    const Eigen::MatrixXd theta = gkc::articulated_poses(*sm, mo.channels);
+    const Eigen::MatrixXd back = gkc::channels_from_articulated(*sm, theta);
+    REQUIRE(back.rows() == mo.channels.rows());
+    // Positions agree (both Euler branches give the same rotation).
+    CHECK((gkc::joint_positions(*sm, back) - gkc::joint_positions(*sm, mo.channels)).cwiseAbs().maxCoeff() < 1e-6);
+    // Channels themselves: 35_01 and the walker keep |middle angle| < 90°, the branch the first frame
+    // (nearest 0) and continuity pick, so they come back modulo 360°.
+    if (sm == &b.skeleton) continue;
+    Eigen::MatrixXd diff = back - mo.channels;
+    diff = diff.unaryExpr([](double x) { return x - 360.0 * std::round(x / 360.0); });
+    CHECK(diff.cwiseAbs().maxCoeff() < 1e-7);
+  }
+  CHECK_THROWS_WITH(gkc::channels_from_articulated(s, Eigen::MatrixXd::Zero(3, 1)), Catch::Contains("poses have 3 rows"));
+  Eigen::MatrixXd zero = gkc::articulated_poses(s, m.channels.leftCols(1));
+  zero.col(0).segment<4>(3).setZero();  // root quaternion
+  CHECK_THROWS_WITH(gkc::channels_from_articulated(s, zero), Catch::Contains("joint 'root'"));
+}

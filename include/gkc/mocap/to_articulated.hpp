@@ -15,7 +15,9 @@
 /// - no channels → JointKind::fixed;
 /// - offsets × unit_mm / output_unit_mm (default metres, the articulated layer's unit).
 /// Joint indices and names are kept (joint j ↔ joint j), so the articulated FK position of joint j
-/// times output_unit_mm equals MocapFk's origin of joint j in millimetres.
+/// times output_unit_mm equals MocapFk's origin of joint j in millimetres. The way back,
+/// channels_from_articulated, turns poses Θ (e.g. tracking results) into channels for write_bvh /
+/// write_amc.
 #pragma once
 
 #include <gkc/core/assert.hpp>
@@ -189,6 +191,68 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> articulated_poses(const Mo
   ArticulatedPoser<Scalar> poser(s, options);
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> out(poser.skeleton().num_parameters(), channels.cols());
   for (Eigen::Index f = 0; f < channels.cols(); ++f) out.col(f) = poser(channels.col(f));
+  return out;
+}
+
+/// The inverse of articulated_poses: channels (channel_count() × frames; degrees, length units) of
+/// the mocap skeleton `s` from poses Θ (num_parameters() × frames) of articulated_skeleton(s,
+/// options). Per joint, M = C_jᵀ R_j C_j is decomposed into the joint's Euler channels (euler_angles;
+/// a 2-channel joint as a 3-axis product with the missing axis in the middle, whose angle is
+/// dropped, so poses outside the joint's 2-dof family are projected; a 1-channel joint by the angle
+/// about its axis); angles continue the previous frame's (no ±180° jumps), the first frame's are
+/// nearest 0. Root translation channels = Θ[0..2] / (unit_mm / output_unit_mm); a component on an
+/// axis without a channel is dropped. Exact round trip: channels_from_articulated(s,
+/// articulated_poses(s, c)) reproduces c up to multiples of 360° and the Euler branch (same
+/// rotations, same joint positions). Throws std::invalid_argument on a wrong row count, a
+/// non-finite or zero quaternion, or a skeleton that cannot be converted.
+template <class Derived>
+Eigen::MatrixXd channels_from_articulated(const MocapSkeleton& s, const Eigen::MatrixBase<Derived>& poses,
+                                          const ArticulatedConversionOptions& options = {}) {
+  const Skeleton<double> a = articulated_skeleton<double>(s, options);
+  if (poses.rows() != a.num_parameters())
+    throw std::invalid_argument("channels_from_articulated: poses have " + std::to_string(poses.rows()) + " rows, the articulated skeleton needs " +
+                                std::to_string(a.num_parameters()));
+  const auto plan = internal::fk_plan(s);
+  const double k = s.unit_mm / options.output_unit_mm;
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(s.channel_count(), poses.cols());
+  for (Eigen::Index f = 0; f < poses.cols(); ++f) {
+    const Eigen::VectorXd theta = poses.col(f).template cast<double>();
+    check_pose(a, theta);
+    for (int j = 0; j < s.size(); ++j) {
+      const internal::FkJoint& p = plan[j];
+      const int o = a.parameter_offset(j);
+      const JointKind kind = a.joint(j).kind;
+      if (kind == JointKind::root)
+        for (int ax = 0; ax < 3; ++ax)
+          if (p.trans_row[ax] >= 0) out(p.trans_row[ax], f) = theta[o + ax] / k;
+      if (p.nrot == 0) continue;
+      Eigen::Matrix3d R;
+      if (kind == JointKind::hinge) {
+        Quaternion4<double> q;
+        q << theta[o] * a.joint(j).axis, theta[o + 1];
+        R = quaternion_rotation(q);
+      } else {
+        R = quaternion_rotation<double>(theta.segment<4>(kind == JointKind::root ? o + 3 : o));
+      }
+      const Eigen::Matrix3d M = s.axes[j].transpose() * R * s.axes[j];
+      auto hint = [&](int i) { return f == 0 ? 0.0 : out(p.rot_row[i], f - 1); };
+      auto wrap = [](double deg, double h) { return deg + 360.0 * std::round((h - deg) / 360.0); };
+      if (p.nrot == 1) {  // M = R_a(θ)
+        const int ax = p.rot[0], i = (ax + 1) % 3, kk = (ax + 2) % 3;
+        out(p.rot_row[0], f) = wrap(std::atan2(M(kk, i), M(i, i)) * 180.0 / EIGEN_PI, hint(0));
+      } else if (p.nrot == 2) {  // M = R_o0 · R_m(≈0) · R_o1, outermost first
+        const int m = 3 - p.rot[0] - p.rot[1];
+        const Eigen::Vector3d e = euler_angles(M, {p.rot[0], m, p.rot[1]}, EulerComposition::first_outermost,
+                                               Eigen::Vector3d(hint(0), 0.0, hint(1)));
+        out(p.rot_row[0], f) = e[0];
+        out(p.rot_row[1], f) = e[2];
+      } else {
+        const Eigen::Vector3d e = euler_angles(M, {p.rot[0], p.rot[1], p.rot[2]}, EulerComposition::first_outermost,
+                                               Eigen::Vector3d(hint(0), hint(1), hint(2)));
+        for (int i = 0; i < 3; ++i) out(p.rot_row[i], f) = e[i];
+      }
+    }
+  }
   return out;
 }
 
