@@ -19,8 +19,12 @@ int main(int argc, char** argv) {
   const std::string png = (dir / "walker_strip.png").string();
   if (gkc::have_png()) gkc::write_stick_strip_png(png, w.skeleton, w.motion.channels, frames);
   const Eigen::MatrixXd p = gkc::joint_positions(w.skeleton, w.motion);
+  // The same walker as the articulated layer's skeleton and pose vectors Θ (metres, quaternions).
+  const gkc::Skeletond articulated = gkc::articulated_skeleton(w.skeleton);
+  const Eigen::MatrixXd theta = gkc::articulated_poses(w.skeleton, w.motion.channels);
   std::cout << "walker 0: height " << w.parameters.height_m << " m, cadence " << w.parameters.cadence << " steps/min, "
             << w.motion.frames() << " frames, " << cycles.size() << " full cycle(s) detected\n"
             << "travel " << (p(2, p.cols() - 1) - p(2, 0)) / 1000.0 << " m in " << w.motion.frames() * w.motion.frame_time << " s\n"
+            << "articulated skeleton: " << articulated.size() << " joints, pose vectors of " << theta.rows() << " parameters\n"
             << "wrote " << (dir / "walker.bvh").string() << (gkc::have_png() ? " and " + png : " (no libpng: PNG skipped)") << "\n";
 }
