@@ -48,9 +48,6 @@ namespace internal {
 
 constexpr Eigen::Index kChunk = 64;  ///< observations per block (culling, shared variance); a multiple of every packet size.
 
-template <class Scalar>
-using ChunkArray = Eigen::Array<Scalar, 1, kChunk>;
-
 /// Observations copied into padded chunks: rows of means, variances and the per-observation
 /// factor v_j σ_j^n (so that the pair coefficient needs no per-pair work for it), plus per-chunk
 /// bounding boxes and a "one variance" flag. Padding kernels have factor 0 and contribute 0.
@@ -437,48 +434,73 @@ auto dispatch_modes(bool cut, bool grad, bool shape, F&& f) {
   return shape ? f(N{}, T{}, T{}) : grad ? f(N{}, T{}, N{}) : f(N{}, N{}, N{});
 }
 
-/// Anisotropic × anisotropic in 3-D: S = Σ_a + Σ_b per pair through its cofactor matrix.
+/// Anisotropic × anisotropic in 3-D: S = Σ_a + Σ_b per pair through its cofactor matrix A
+/// (S⁻¹ = A/|S|), scaled as in aniso_iso: d̃ = α(μ_b − μ_a), y = 2/√|S|, ρ = y² = 4/|S|,
+/// u' = ρ A d̃ = 4α S⁻¹d, −u'·d̃ = −(log₂e/2) dᵀS⁻¹d, and K = (C_i/2) f_j y 2^{−u'·d̃} with
+/// C_i = w_i (2π)^{3/2} √|Σ_a| and f_j = v_j √|Σ_j|.
 template <bool kCut, class Scalar>
 Scalar aniso_aniso3(const AnisotropicSet<Scalar, 3>& a, const PaddedAnisotropicObservations3<Scalar>& obs,
                     Scalar cutoff, MeansMatrix<Scalar, 3>* J_means) {
-  using Chunk = ChunkArray<Scalar>;
+  using V = Simd<Scalar>;
+  using P = typename V::P;
+  constexpr int W = V::size;
   const Scalar norm = std::pow(two_pi<Scalar>(), Scalar(1.5));
+  const Scalar alpha = std::sqrt(kExponentScale<Scalar>);
+  const P zero = V::set(0), alpha_p = V::set(alpha);
+  const P cut_bound = V::set(-Scalar(8) * kExponentScale<Scalar> * cutoff);
+  const Scalar* mrow[3] = {obs.means.row(0).data(), obs.means.row(1).data(), obs.means.row(2).data()};
+  const Scalar* crow[6];
+  for (int k = 0; k < 6; ++k) crow[k] = obs.cov.row(k).data();
+  const Scalar* fac = obs.factors.data();
   Scalar total = 0;
   for (Eigen::Index i = 0; i < a.size(); ++i) {
     if (a.weights[i] == Scalar(0)) continue;
     const auto& Sa = a.covariance(i);
     const Eigen::Matrix<Scalar, 3, 1> mu = a.means.col(i);
-    const Scalar Ci = a.weights[i] * norm * std::sqrt(a.eigenvalues(i).prod());
-    Chunk acc_value = Chunk::Zero(), acc_g[3] = {Chunk::Zero(), Chunk::Zero(), Chunk::Zero()};
-    for (Eigen::Index ch = 0; ch < obs.chunks; ++ch) {
-      const Eigen::Index off = ch * kChunk;
-      const Chunk xx = obs.cov.row(0).template segment<kChunk>(off) + Sa(0, 0);
-      const Chunk yy = obs.cov.row(1).template segment<kChunk>(off) + Sa(1, 1);
-      const Chunk zz = obs.cov.row(2).template segment<kChunk>(off) + Sa(2, 2);
-      const Chunk xy = obs.cov.row(3).template segment<kChunk>(off) + Sa(0, 1);
-      const Chunk xz = obs.cov.row(4).template segment<kChunk>(off) + Sa(0, 2);
-      const Chunk yz = obs.cov.row(5).template segment<kChunk>(off) + Sa(1, 2);
-      const Chunk c00 = yy * zz - yz * yz, c01 = xz * yz - xy * zz, c02 = xy * yz - xz * yy;
-      const Chunk c11 = xx * zz - xz * xz, c12 = xy * xz - xx * yz, c22 = xx * yy - xy * xy;
-      const Chunk det = xx * c00 + xy * c01 + xz * c02;
-      const Chunk rs = det.sqrt().inverse();
-      const Chunk r = rs.square();
-      // d = μ_b − μ_a; u = S⁻¹ d = adj(S) d / |S|.
-      const Chunk d0 = obs.means.row(0).template segment<kChunk>(off) - mu[0];
-      const Chunk d1 = obs.means.row(1).template segment<kChunk>(off) - mu[1];
-      const Chunk d2 = obs.means.row(2).template segment<kChunk>(off) - mu[2];
-      const Chunk u0 = r * (c00 * d0 + c01 * d1 + c02 * d2);
-      const Chunk u1 = r * (c01 * d0 + c11 * d1 + c12 * d2);
-      const Chunk u2 = r * (c02 * d0 + c12 * d1 + c22 * d2);
-      const Chunk q = d0 * u0 + d1 * u1 + d2 * u2;
-      Chunk K = Ci * obs.factors.template segment<kChunk>(off) * rs * (Scalar(-0.5) * q).exp();
-      if (kCut) K = (Scalar(0.5) * q > cutoff).select(Chunk::Zero(), K);
-      acc_value += K;
-      if (J_means) acc_g[0] += K * u0, acc_g[1] += K * u1, acc_g[2] += K * u2;
+    const Scalar half_Ci = Scalar(0.5) * a.weights[i] * norm * std::sqrt(a.eigenvalues(i).prod());
+    const Scalar sa[6] = {Sa(0, 0), Sa(1, 1), Sa(2, 2), Sa(0, 1), Sa(0, 2), Sa(1, 2)};
+    P sap[6], minus_mu[3];
+    for (int k = 0; k < 6; ++k) sap[k] = V::set(sa[k]);
+    for (int k = 0; k < 3; ++k) minus_mu[k] = V::set(-alpha * mu[k]);
+    P acc_value = zero, acc_g[3] = {zero, zero, zero};
+    for (Eigen::Index off0 = 0; off0 < obs.chunks * kChunk; off0 += kU * W) {
+      P S[kU][6], A[kU][6], det[kU], y[kU], d[kU][3], u[kU][3], nq[kU], K[kU];
+      for (int k = 0; k < 6; ++k)
+        for (int x = 0; x < kU; ++x) S[x][k] = padd(V::load(crow[k] + off0 + x * W), sap[k]);
+      for (int x = 0; x < kU; ++x) {
+        // xx yy zz xy xz yz → cofactors 00 11 22 01 02 12.
+        const P* s = S[x];
+        A[x][0] = pnmadd(s[5], s[5], pmul(s[1], s[2]));
+        A[x][1] = pnmadd(s[4], s[4], pmul(s[0], s[2]));
+        A[x][2] = pnmadd(s[3], s[3], pmul(s[0], s[1]));
+        A[x][3] = pnmadd(s[3], s[2], pmul(s[4], s[5]));
+        A[x][4] = pnmadd(s[4], s[1], pmul(s[3], s[5]));
+        A[x][5] = pnmadd(s[0], s[5], pmul(s[3], s[4]));
+        det[x] = pmadd(s[4], A[x][4], pmadd(s[3], A[x][3], pmul(s[0], A[x][0])));
+      }
+      for (int x = 0; x < kU; ++x) y[x] = ptwo_rsqrt(det[x]);
+      for (int k = 0; k < 3; ++k)
+        for (int x = 0; x < kU; ++x) d[x][k] = pmadd(V::load(mrow[k] + off0 + x * W), alpha_p, minus_mu[k]);
+      for (int x = 0; x < kU; ++x) {
+        const P rho = pmul(y[x], y[x]);
+        const P* c = A[x];
+        u[x][0] = pmul(rho, pmadd(c[4], d[x][2], pmadd(c[3], d[x][1], pmul(c[0], d[x][0]))));
+        u[x][1] = pmul(rho, pmadd(c[5], d[x][2], pmadd(c[1], d[x][1], pmul(c[3], d[x][0]))));
+        u[x][2] = pmul(rho, pmadd(c[2], d[x][2], pmadd(c[5], d[x][1], pmul(c[4], d[x][0]))));
+        nq[x] = pnmadd(u[x][2], d[x][2], pnmadd(u[x][1], d[x][1], pnmadd(u[x][0], d[x][0], zero)));
+      }
+      for (int x = 0; x < kU; ++x) K[x] = pmul(pmul(V::load(fac + off0 + x * W), y[x]), pexp2(nq[x]));
+      for (int x = 0; x < kU; ++x) {
+        if constexpr (kCut) K[x] = Eigen::internal::pselect(Eigen::internal::pcmp_lt(nq[x], cut_bound), zero, K[x]);
+        acc_value = padd(acc_value, K[x]);
+        if (J_means)
+          for (int k = 0; k < 3; ++k) acc_g[k] = pmadd(K[x], u[x][k], acc_g[k]);
+      }
     }
-    total += acc_value.sum();
+    total += half_Ci * V::sum(acc_value);
+    // ∂K/∂μ_a = K S⁻¹(μ_b − μ_a) = K u'/(4α).
     if (J_means)
-      for (int k = 0; k < 3; ++k) (*J_means)(k, i) = acc_g[k].sum();
+      for (int k = 0; k < 3; ++k) (*J_means)(k, i) = half_Ci / (Scalar(4) * alpha) * V::sum(acc_g[k]);
   }
   return total;
 }
