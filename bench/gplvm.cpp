@@ -60,6 +60,25 @@ void BM_gpdm_nll_grad(benchmark::State& state) { nll_grad(state, gkc::gp::Dynami
 // The same GPLVM with the kernels' latent dimension fixed at compile time (fixed-size 3-vectors).
 void BM_gplvm_nll_grad_d3(benchmark::State& state) { nll_grad<gkc::gp::FixedGpModel<double, 3>>(state, gkc::gp::Dynamics::none); }
 
+// The covariance part of nll_grad alone: K = k(X, X) plus the chain rule ∂L/∂X, ∂L/∂θ for a fixed
+// G = ∂L/∂K, for the run-time and the compile-time (fixed-size 3-vector) latent dimension.
+template <class Model>
+void BM_kernel_grad(benchmark::State& state) {
+  const Eigen::Index n = state.range(0);
+  const auto m = bench_model<Model>(n, gkc::gp::Dynamics::none);
+  Eigen::MatrixXd k(n, n), g = Eigen::MatrixXd::Constant(n, n, 1e-3), dx(n, kLatentDim);
+  Eigen::VectorXd dtheta(Model::KernelYType::num_parameters);
+  for (auto _ : state) {
+    gkc::gp::kernel_matrix(m.kernel_y, m.x, k);
+    dx.setZero();
+    dtheta.setZero();
+    gkc::gp::kernel_gradients(m.kernel_y, m.x, g, dx, dtheta.data());
+    benchmark::DoNotOptimize(k.data());
+    benchmark::DoNotOptimize(dx.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
 // The reference: factorise the same K and form K⁻¹ (Eigen's LLT and solve against the identity).
 void BM_cholesky_inverse_ref(benchmark::State& state) {
   const Eigen::Index n = state.range(0);
@@ -103,6 +122,11 @@ void BM_local_step(benchmark::State& state) {
 
 BENCHMARK(BM_gplvm_nll_grad)->Name("gplvm/nll_grad")->Arg(600)->Arg(1800)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_gplvm_nll_grad_d3)->Name("gplvm/nll_grad_d3")->Arg(600)->Arg(1800)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_kernel_grad, gkc::gp::GpModel<double>)->Name("gplvm/kernel_grad")->Arg(1800)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_kernel_grad, gkc::gp::FixedGpModel<double, 3>)
+    ->Name("gplvm/kernel_grad_d3")
+    ->Arg(1800)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_cholesky_inverse_ref)->Name("gplvm/cholesky_inverse_ref")->Arg(600)->Arg(1800)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_local_step)->Name("gplvm/local_step")->Arg(120)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_gpdm_nll_grad)->Name("gpdm/nll_grad")->Arg(600)->Arg(1800)->Unit(benchmark::kMillisecond);

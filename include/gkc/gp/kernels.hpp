@@ -7,6 +7,12 @@
 /// with respect to those logarithms. Gradient routines *accumulate* (+=) into their outputs and
 /// read only the lower triangle (and diagonal) of the symmetric matrix G = ∂L/∂K they are given,
 /// where L is any scalar function of K = K(X, X) and the full symmetric G is meant.
+///
+/// Every covariance function is a template <class Scalar, int Dim = Eigen::Dynamic> (SumKernel
+/// <Scalar, Dim, Parts...>): Dim is the latent dimension d at compile time. With a fixed Dim
+/// (2, 3) the pair loops of K formation and of the X gradient run on fixed-size Eigen columns
+/// (LatentPoints<Scalar, Dim>), and the public functions throw std::invalid_argument for an X
+/// whose number of columns is not Dim; Eigen::Dynamic accepts any d.
 #pragma once
 
 #include <gkc/core/assert.hpp>
@@ -69,11 +75,6 @@ void check_latent_dim(Eigen::Index cols, const char* where, const char* what) {
 }
 
 }  // namespace internal
-
-// Every covariance function below is templated on its scalar and on the latent (input) dimension
-// Dim: Eigen::Dynamic (the default) accepts any number of columns of X; a fixed Dim > 0 (e.g. 3,
-// the dissertation's latent spaces) evaluates K and its X gradient on fixed-size vectors, and the
-// public functions throw std::invalid_argument for an X with another number of columns.
 
 /// RBF (squared exponential) covariance \f$k(x,x') = \sigma_f^2 \exp(-\tfrac{\gamma}{2}\|x-x'\|^2)\f$,
 /// GPmat's "rbf" (variance, inverse width). theta = (ln σ_f², ln γ). Hyperprior ∏1/α applies to

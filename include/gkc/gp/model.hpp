@@ -444,7 +444,8 @@ Matrix<S> pca_scores(const Matrix<S>& centred, Eigen::Index d) {
 /// (first component at unit variance), the mapping kernel at the data's variance and, for
 /// BC-GPLVM, A by least squares so that K_bc A ≈ the PCA initialisation. The kernels' other
 /// hyperparameters start at their defaults unless set afterwards.
-/// @throws std::invalid_argument for bad options, non-finite Y, or sequence lengths not summing to N.
+/// @throws std::invalid_argument for bad options, non-finite Y, sequence lengths not summing to N,
+///         or options.latent_dim differing from the kernels' fixed latent dimension Dim.
 template <class Scalar, class KernelY = RbfBiasWhite<Scalar>, class KernelX = RbfLinearWhite<Scalar>>
 GpModel<Scalar, KernelY, KernelX> make_model(const Matrix<Scalar>& y, const ModelOptions& options = {}) {
   options.validate();
