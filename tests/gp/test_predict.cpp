@@ -81,6 +81,26 @@ TEMPLATE_TEST_CASE("point prediction gradients wrt the latent point match centra
       },
       x0);
   CHECK(gkc::testing::relative_error(g, numeric) < gkc::testing::Tolerance<S>::gradient);
+
+  // the same predictor with the latent dimension fixed at compile time (Dim = 3)
+  gkc::gp::RbfLinearWhite<S, 3> k3;
+  gkc::gp::set_parameters(k3, gkc::gp::parameters(kd));
+  const auto p3 = gkc::gp::make_predictor(k3, z.cast<S>().eval(), y.cast<S>().eval(), gkc::gp::RowVector<S>::Zero(3));
+  gkc::gp::PointPrediction<S> pt3;
+  gkc::gp::predict_point(p3, xs, pt3);
+  gkc::gp::Vector<S> g3 = gkc::gp::Vector<S>::Zero(3);
+  gkc::gp::predict_point_gradient(p3, xs, pt3, gkc::gp::Vector<S>(c.cast<S>()), S(3), g3);
+  CHECK(gkc::testing::relative_error(g3, numeric) < gkc::testing::Tolerance<S>::gradient);
+  CHECK(gkc::testing::relative_error(g3, g) < gkc::testing::Tolerance<S>::fast_vs_naive);
+  CHECK(gkc::testing::relative_error(pt3.mean, pt.mean) < gkc::testing::Tolerance<S>::fast_vs_naive);
+  CHECK(gkc::testing::relative_error(gkc::gp::predict(p3, z.cast<S>().eval()).mean, gkc::gp::predict(ps, z.cast<S>().eval()).mean) <
+        gkc::testing::Tolerance<S>::fast_vs_naive);
+  // points and training inputs of another dimension are rejected
+  CHECK_THROWS_AS(gkc::gp::predict_point(p3, gkc::gp::Vector<S>::Zero(2), pt3), std::invalid_argument);
+  gkc::gp::Vector<S> g2 = gkc::gp::Vector<S>::Zero(2);
+  CHECK_THROWS_AS(gkc::gp::predict_point_gradient(p3, xs, pt3, gkc::gp::Vector<S>(c.cast<S>()), S(3), g2), std::invalid_argument);
+  CHECK_THROWS_WITH(gkc::gp::make_predictor(k3, gkc::gp::Matrix<S>::Zero(10, 2).eval(), y.cast<S>().eval(), gkc::gp::RowVector<S>::Zero(3)),
+                    Catch::Contains("Dim = 3"));
 }
 
 TEST_CASE("latent confidence grid: low variance on the training curve, high away from it", "[gp][predict]") {
