@@ -63,7 +63,9 @@ struct PaddedObservations {
   Eigen::Array<Scalar, 1, Eigen::Dynamic> max_variance;
   std::vector<char> uniform;  // chunk c has a single variance
 
-  void assign(const IsotropicSet<Scalar, Dim>& obs) {
+  /// Copies obs; with_bounds also computes the per-chunk boxes and largest variances the
+  /// cut-off needs.
+  void assign(const IsotropicSet<Scalar, Dim>& obs, bool with_bounds) {
     size = obs.size();
     dim = obs.dim();
     chunks = (size + kChunk - 1) / kChunk;
@@ -88,14 +90,20 @@ struct PaddedObservations {
     for (int k = 0; k < n / 2; ++k) factors.head(size) *= obs.variances;
     factors.segment(size, padded - size).setZero();
     for (Eigen::Index c = 0; c < chunks; ++c) {
+      const Eigen::Index begin = c * kChunk;
+      uniform[std::size_t(c)] =
+          begin + kChunk <= size && (variances.template segment<kChunk>(begin) == variances[begin]).all() ? 1 : 0;
+    }
+    // The bounding boxes serve only the cut-off, and were half of this function's time (six
+    // reductions per chunk): computed only when asked for.
+    if (!with_bounds) return;
+    for (Eigen::Index c = 0; c < chunks; ++c) {
       const Eigen::Index begin = c * kChunk, len = std::min(kChunk, size - begin);
       for (Eigen::Index d = 0; d < dim; ++d) {
         box_lo(d, c) = means.row(d).segment(begin, len).minCoeff();
         box_hi(d, c) = means.row(d).segment(begin, len).maxCoeff();
       }
-      const auto v = variances.segment(begin, len);
-      max_variance[c] = v.maxCoeff();
-      uniform[std::size_t(c)] = (len == kChunk && v.minCoeff() == max_variance[c]) ? 1 : 0;
+      max_variance[c] = variances.segment(begin, len).maxCoeff();
     }
   }
 
@@ -558,7 +566,7 @@ Scalar correlation(const AnisotropicSet<Scalar, Dim>& a, const IsotropicSet<Scal
     if (J_kc_covariances) throw std::invalid_argument("correlation: covariance gradient needs a fixed Dim");
     return internal::generic_sets(a, b, options.cutoff_exponent, J_kc_means);
   } else {
-    ws.iso.assign(b);
+    ws.iso.assign(b, std::isfinite(options.cutoff_exponent));
     return internal::dispatch_modes(std::isfinite(options.cutoff_exponent), J_kc_means || J_kc_covariances,
                                J_kc_covariances != nullptr, [&](auto cut, auto grad, auto cov) {
                                  return internal::aniso_iso<decltype(cut)::value, decltype(grad)::value,
@@ -584,7 +592,7 @@ Scalar correlation(const IsotropicSet<Scalar, Dim>& a, const IsotropicSet<Scalar
     if (J_kc_variances) throw std::invalid_argument("correlation: variance gradient needs a fixed Dim");
     return internal::generic_sets(a, b, options.cutoff_exponent, J_kc_means);
   } else {
-    ws.iso.assign(b);
+    ws.iso.assign(b, std::isfinite(options.cutoff_exponent));
     return internal::dispatch_modes(std::isfinite(options.cutoff_exponent), J_kc_means || J_kc_variances,
                                J_kc_variances != nullptr, [&](auto cut, auto grad, auto var) {
                                  return internal::iso_iso<decltype(cut)::value, decltype(grad)::value,
