@@ -38,7 +38,10 @@ endforeach()
 if(GKC_MARCH_NATIVE)
   add_executable(gkc_test_core_native core/test_simd.cpp core/test_set_correlation.cpp
                                       $<TARGET_OBJECTS:gkc_catch_main>)
-  target_link_libraries(gkc_test_core_native PRIVATE gkc::gkc Catch2::Catch2 gkc_dev_flags gkc_fast_flags)
+  target_link_libraries(gkc_test_core_native PRIVATE gkc::gkc Catch2::Catch2 gkc_dev_flags)
+  # -march=native alone, not gkc_fast_flags' -O3: the build type's optimisation level applies, so
+  # the sanitizer build compiles it at -O1 (at -O3 under ASan it was the slowest target, 5 min).
+  target_compile_options(gkc_test_core_native PRIVATE -march=native)
   set_target_properties(gkc_test_core_native PROPERTIES UNITY_BUILD ${GKC_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 0)
   target_include_directories(gkc_test_core_native PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   catch_discover_tests(gkc_test_core_native TEST_PREFIX "core_native:")

@@ -205,24 +205,19 @@ struct is_sum : std::false_type {};
 template <class T>
 struct is_sum<T, std::void_t<decltype(std::declval<T&>().parts)>> : std::true_type {};
 
-/// Whether T is a WhiteKernel (of any scalar and dimension).
+/// Whether T is the kernel template K (of any scalar and dimension).
+template <class T, template <class, int> class K>
+struct is_kind : std::false_type {};
+template <class S, int D, template <class, int> class K>
+struct is_kind<K<S, D>, K> : std::true_type {};
 template <class T>
-struct is_white : std::false_type {};
-template <class S, int D>
-struct is_white<WhiteKernel<S, D>> : std::true_type {};
-/// Whether T is an RbfKernel / BiasKernel / LinearKernel (of any scalar and dimension).
+using is_white = is_kind<T, WhiteKernel>;
 template <class T>
-struct is_rbf : std::false_type {};
-template <class S, int D>
-struct is_rbf<RbfKernel<S, D>> : std::true_type {};
+using is_rbf = is_kind<T, RbfKernel>;
 template <class T>
-struct is_bias : std::false_type {};
-template <class S, int D>
-struct is_bias<BiasKernel<S, D>> : std::true_type {};
+using is_bias = is_kind<T, BiasKernel>;
 template <class T>
-struct is_linear : std::false_type {};
-template <class S, int D>
-struct is_linear<LinearKernel<S, D>> : std::true_type {};
+using is_linear = is_kind<T, LinearKernel>;
 
 // --- per-part primitives ----------------------------------------------------------------------
 // Point matrices A, B are d × n (columns = points) with A::RowsAtCompileTime == Dim: fixed-size
