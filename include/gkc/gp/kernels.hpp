@@ -295,17 +295,20 @@ void add_gradients(const RbfKernel<S, D>& k, const LatentPoints<S, D>& xt, const
   const Eigen::Index n = xt.cols();
   Eigen::Array<S, rbf_block, 1> r2, p;
   double d_var = 0, d_r2 = 0;
+  // p_ij = (G_ij + G_ji) k_ij for i in [i0, i0 + len), and their sums into the θ gradients.
+  auto block_weights = [&](Eigen::Index i0, Eigen::Index len, Eigen::Index j) {
+    for (Eigen::Index a = 0; a < len; ++a) r2[a] = squared_distance(xt, i0 + a, xt, j);
+    p.head(len) = (S(2) * var) * g.col(j).segment(i0, len).array() * (neg_half_gamma * r2.head(len)).exp();
+    d_var += p.head(len).template cast<double>().sum();
+    d_r2 += (p.head(len) * r2.head(len)).template cast<double>().sum();
+  };
   for (Eigen::Index j = 0; j < n; ++j) {
     d_var += double(g(j, j)) * double(var);
     if constexpr (D != Eigen::Dynamic) {
       LatentPoint<S, D> acc_j = LatentPoint<S, D>::Zero();  // Σ_i c_ij (x_i − x_j), kept in registers
       for (Eigen::Index i0 = j + 1; i0 < n; i0 += rbf_block) {
         const Eigen::Index len = std::min(rbf_block, n - i0);
-        for (Eigen::Index a = 0; a < len; ++a) r2[a] = squared_distance(xt, i0 + a, xt, j);
-        // p_ij = (G_ij + G_ji) k_ij
-        p.head(len) = (S(2) * var) * g.col(j).segment(i0, len).array() * (neg_half_gamma * r2.head(len)).exp();
-        d_var += p.head(len).template cast<double>().sum();
-        d_r2 += (p.head(len) * r2.head(len)).template cast<double>().sum();
+        block_weights(i0, len, j);
         for (Eigen::Index a = 0; a < len; ++a) {
           const LatentPoint<S, D> c_diff = (gamma * p[a]) * (xt.col(i0 + a) - xt.col(j));
           dxt.col(i0 + a) -= c_diff;
@@ -317,10 +320,7 @@ void add_gradients(const RbfKernel<S, D>& k, const LatentPoints<S, D>& xt, const
       const Eigen::Index d = xt.rows();
       for (Eigen::Index i0 = j + 1; i0 < n; i0 += rbf_block) {
         const Eigen::Index len = std::min(rbf_block, n - i0);
-        for (Eigen::Index a = 0; a < len; ++a) r2[a] = squared_distance(xt, i0 + a, xt, j);
-        p.head(len) = (S(2) * var) * g.col(j).segment(i0, len).array() * (neg_half_gamma * r2.head(len)).exp();
-        d_var += p.head(len).template cast<double>().sum();
-        d_r2 += (p.head(len) * r2.head(len)).template cast<double>().sum();
+        block_weights(i0, len, j);
         for (Eigen::Index a = 0; a < len; ++a) {
           const Eigen::Index i = i0 + a;
           const S c = gamma * p[a];
